@@ -224,9 +224,10 @@ def test_a_read_only_filesystem_is_named(tiny_fs, capsys):
 @pytest.mark.slow
 @pytest.mark.parametrize("preset", ["pseudosteady", "pseudosteady-soft", "nonsteady", "toy", "quarter"])
 def test_the_size_estimate_matches_the_written_file(tmp_path, preset):
-    """The estimate (exact NetCDF size per sample; the end of an event-ended run predicted by the
-    coarse rigid pre-run) against the real result.nc of each preset: within 2 %, the rigid
-    pre-run's end-time error O(w1/R) (the issue asks 20 %)."""
+    """The estimate (the NetCDF's uncompressed size per sample; the end of an event-ended run
+    predicted by the coarse rigid pre-run) against the real run of each preset: the predicted
+    size within 2 % of the size for the samples the run wrote (the rigid pre-run's end-time
+    error O(w1/R); the issue asks 20 %), and the compressed file never larger than the bound."""
     import warnings
 
     from eulerdisk.result import netcdf_bytes
@@ -239,9 +240,14 @@ def test_the_size_estimate_matches_the_written_file(tmp_path, preset):
         r = eulerdisk.simulate(cfg)
     r.to_netcdf(tmp_path / "result.nc")
     real = (tmp_path / "result.nc").stat().st_size
-    assert netcdf_bytes(n) == pytest.approx(real, rel=0.02), (preset, netcdf_bytes(n), real)
-    # exact but for the header (with the events' bytes)
-    assert netcdf_bytes(r.dataset.sizes["t"], r.dataset.sizes["event"]) == pytest.approx(real, rel=2e-3)
+    bound = netcdf_bytes(r.dataset.sizes["t"], r.dataset.sizes["event"])
+    assert netcdf_bytes(n) == pytest.approx(bound, rel=0.02), (preset, netcdf_bytes(n), bound)
+    assert real <= bound, (preset, real, bound)
+    # the uncompressed size, as the bound counts it: exact but for the header (the events' bytes with it)
+    plain = tmp_path / "plain.nc"
+    r.dataset.to_netcdf(plain, engine="netcdf4")
+    assert bound == pytest.approx(plain.stat().st_size, rel=2e-3)
+    assert real < 0.8 * plain.stat().st_size  # compressed
 
 
 # ----------------------------------------------------------------------------------------------

@@ -82,3 +82,21 @@ def test_auto_method(pseudosteady):
     # a short run is cheaper explicitly even when stiff
     assert choose_method(coin.replace({"run.t_end": 0.005})) == "dop853"
     assert choose_method(coin.replace({"run.t_end": 100.0, "model.rigid": True})) == "dop853"
+
+
+def test_the_dop853_tables_are_scipys_bit_for_bit():
+    """The coefficient tables the core keeps as numbers (so that the run path need not import
+    ``scipy.integrate``) are scipy's, every entry exactly; a table typed wrong in one digit
+    fails here."""
+    from scipy.integrate._ivp import dop853_coefficients as ref
+
+    from eulerdisk.core import _dop853_tables as own
+    from eulerdisk.core import integrate as I
+
+    n = ref.N_STAGES
+    assert own.N_STAGES == n
+    pairs = [(I.DOP_A, ref.A[:n, :n]), (I.DOP_A_EXTRA, ref.A[n + 1:]), (I.DOP_B, ref.B), (I.DOP_E3, ref.E3),
+             (I.DOP_E5, ref.E5), (I.DOP_D, ref.D)]
+    for mine, theirs in pairs:
+        assert mine.shape == np.shape(theirs)
+        assert np.array_equal(mine, theirs)

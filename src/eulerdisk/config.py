@@ -105,6 +105,7 @@ class Run:
     theta_min_deg: float = 0.5
     mu_max: float | None = None
     output_dt: float = 5e-4
+    output_precision: str = "float64"
 
 
 @dataclass(frozen=True)
@@ -207,6 +208,9 @@ FIELDS: dict[str, tuple[str, str, Any, str]] = {
     "run.mu_max": ("1", "> 0 (or absent)", lambda v, c: v is None or v > 0,
                    "the run ends (status slip) when |F_t|/N exceeds this"),
     "run.output_dt": ("s", "> 0 and <= run.t_end", lambda v, c: 0 < v <= c.run.t_end, "sampling interval"),
+    "run.output_precision": ("", "one of float64, float32", lambda v, c: v in ("float64", "float32"),
+                             "precision of result.nc's time series: float64 lossless; float32 half the size "
+                             "uncompressed, each value rounded to relative 6e-8 (t stays float64)"),
     "solver.method": ("", "one of auto, dop853, radau, quasistatic",
                       lambda v, c: v in ("auto", "dop853", "radau", "quasistatic"),
                       "integrator"),

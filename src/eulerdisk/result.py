@@ -203,13 +203,67 @@ class Result:
         summary = json.loads(sp.read_text()) if sp.exists() else {"status": ds.attrs.get("status")}
         return cls(ds, summary, cfg)
 
-    def to_netcdf(self, path: str | Path) -> None:
-        """Write the dataset as NetCDF, atomically."""
+    def to_netcdf(self, path: str | Path, precision: str | None = None) -> None:
+        """Write the dataset as NetCDF-4, compressed and chunked along ``t``, atomically.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file to write (replaced only once complete).
+        precision : {"float64", "float32"}, optional
+            The stored precision of the time series (default: the config's
+            ``run.output_precision``). ``"float64"`` is lossless: every value reads back bit for
+            bit. ``"float32"`` rounds each time series to a 24-bit significand (relative error
+            up to 2**-24 = 6.0e-8: e.g. 6e-4 rad on ``phi`` = 1e4 rad); ``t`` and the event
+            times stay float64. See :func:`netcdf_encoding`.
+        """
+        precision = precision or self.config.run.output_precision
+        enc = netcdf_encoding(self.dataset, precision)
+        ds = self.dataset
+        if precision != "float64":
+            ds = ds.copy(deep=False)
+            ds.attrs["output_precision"] = PRECISION_WORDS[precision]
         with atomic_path(path) as tmp:
-            self.dataset.to_netcdf(tmp, engine="netcdf4")
+            ds.to_netcdf(tmp, engine="netcdf4", encoding=enc)
 
     def summary_json(self) -> str:
         return json.dumps(self.summary, indent=2, allow_nan=False, default=_json_default) + "\n"
+
+
+#: samples per HDF5 chunk along ``t`` (128 kB of float64): a reader of a window decompresses
+#: at most two chunks more than it needs; the compression ratio is the same within 1 % from 4096 up
+NETCDF_CHUNK_SAMPLES = 16_384
+#: zlib level: 1 compresses the toy's time series to 58 % of their size, level 9 to 57 % at 3x the
+#: time (benchmarks/bench_outputs.py); with the byte shuffle filter, which groups the bytes of equal
+#: significance (sign and exponent bytes repeat, the low mantissa bytes are noise)
+NETCDF_COMPLEVEL = 1
+#: what ``run.output_precision`` keeps (the file's ``output_precision`` attribute when not float64)
+PRECISION_WORDS = {
+    "float64": "float64: every value as computed (lossless)",
+    "float32": "float32: every time series but t rounded to a 24-bit significand (relative error <= 2**-24 = "
+               "6.0e-8, e.g. 6e-4 rad on phi = 1e4 rad, and energy + dissipated read back only to ~1e-7 of the "
+               "energy); t, the event times and the summary keep float64",
+}
+
+
+def netcdf_encoding(ds, precision: str = "float64") -> dict[str, dict[str, Any]]:
+    """The NetCDF-4 encoding :meth:`Result.to_netcdf` writes ``ds`` with: every variable zlib
+    compressed (level :data:`NETCDF_COMPLEVEL`) with the shuffle filter, chunked along its
+    dimension by :data:`NETCDF_CHUNK_SAMPLES`; with ``precision = "float32"`` the float time
+    series stored as float32 (``t`` and ``event_time`` stay float64). Lossless for float64:
+    zlib and shuffle are exact, and every reader of NetCDF-4/HDF5 has them."""
+    if precision not in PRECISION_WORDS:
+        raise ValueError(f"precision must be one of {', '.join(PRECISION_WORDS)}, not {precision!r}")
+    enc: dict[str, dict[str, Any]] = {}
+    for name, var in ds.variables.items():
+        if var.ndim != 1 or var.shape[0] == 0:
+            continue  # HDF5 chunks need a length: empty and scalar variables stay contiguous
+        e: dict[str, Any] = {"zlib": True, "complevel": NETCDF_COMPLEVEL, "shuffle": True,
+                             "chunksizes": (min(var.shape[0], NETCDF_CHUNK_SAMPLES),)}
+        if precision == "float32" and var.dtype == np.float64 and name not in ("t", "event_time"):
+            e["dtype"] = "float32"
+        enc[name] = e
+    return enc
 
 
 #: the bytes of result.nc that do not grow with the samples (NetCDF/HDF5 header, attributes,
@@ -222,13 +276,16 @@ NETCDF_HEADER_BYTES = 32_768
 NETCDF_EVENT_BYTES = 19
 
 
-def netcdf_bytes(n_samples: int, n_events: int = 0) -> int:
-    """The size of the ``result.nc`` that :meth:`Result.to_netcdf` writes for ``n_samples``
-    samples and ``n_events`` contact events: every variable of :data:`VARIABLES` and the time
-    coordinate as float64, plus the header (uncompressed, so exact to the header's few kB), the
-    contact state (int8) and ``NETCDF_EVENT_BYTES`` per event (a run's event count is not known
-    before it: the disk-space check counts none, 0.3 % of the quarter's file for its 2691)."""
-    return (int(n_samples) * (8 * (len(VARIABLES) + 1) + len(FLAG_VARIABLES)) + NETCDF_HEADER_BYTES
+def netcdf_bytes(n_samples: int, n_events: int = 0, precision: str = "float64") -> int:
+    """An upper bound of the size of the ``result.nc`` that :meth:`Result.to_netcdf` writes for
+    ``n_samples`` samples and ``n_events`` contact events: the size of its data uncompressed
+    (every variable of :data:`VARIABLES` as float64, or float32 with ``precision = "float32"``,
+    the time coordinate as float64, the contact state as int8, ``NETCDF_EVENT_BYTES`` per
+    event) plus the header. The compressed file is smaller (58 % of it for the toy's 98 s
+    spin; tests/test_faults.py). The disk-space check uses it: a run's event count is not
+    known before it, and the check counts none (0.3 % of the quarter's file for its 2691)."""
+    width = 8 if precision == "float64" else 4
+    return (int(n_samples) * (width * len(VARIABLES) + 8 + len(FLAG_VARIABLES)) + NETCDF_HEADER_BYTES
             + NETCDF_EVENT_BYTES * int(n_events))
 
 

@@ -54,7 +54,7 @@ def run_run(args) -> int:
             atomic_write_bytes(out / "config.toml", cfg.to_toml().encode())
         with writing(out / "summary.json"):  # before result.nc: small, and kept if the NetCDF cannot be
             atomic_write_bytes(out / "summary.json", result.summary_json().encode())
-        with writing(nc, netcdf_bytes(result.dataset.sizes["t"]),
+        with writing(nc, netcdf_bytes(result.dataset.sizes["t"], precision=cfg.run.output_precision),
                      note=f"the run's summary is in {str(out / 'summary.json')!r} and its config in "
                           f"{str(out / 'config.toml')!r}; its time series were not written"):
             result.to_netcdf(nc)
@@ -111,7 +111,8 @@ FIGURES_ALLOWANCE_BYTES = 1024**2
 def check_room(cfg, out: Path, figures: bool) -> None:
     """Refuse at once (exit 2) a run whose outputs cannot fit in the free space of ``out``.
 
-    The estimate is the NetCDF's exact size for the samples the run will write (up to
+    The estimate is the NetCDF's uncompressed size (an upper bound of the compressed file's)
+    for the samples the run will write (up to
     ``run.t_end``; when that does not fit, the end predicted by a coarse rigid pre-run, see
     :func:`eulerdisk.simulation.predicted_samples`) plus an allowance for the figures."""
     from eulerdisk.result import netcdf_bytes
@@ -122,20 +123,25 @@ def check_room(cfg, out: Path, figures: bool) -> None:
         existing = existing.parent
     free = shutil.disk_usage(existing).free
     extra = FIGURES_ALLOWANCE_BYTES if figures else 64 * 1024
+    prec = cfg.run.output_precision
+
+    def size(n_samples: int) -> int:  # an upper bound: the data uncompressed
+        return netcdf_bytes(n_samples, precision=prec)
+
     n, t_stop = predicted_samples(cfg, coarse=False)
-    if netcdf_bytes(n) + extra <= free:
+    if size(n) + extra <= free:
         return
     # an event may end the run before t_end: predict its end, but only as far as the outputs could
     # go before they fill the free space (a run still going there cannot fit), so that this costs
     # at most a coarse rigid integration of the part that fits
-    per_sample = netcdf_bytes(1) - netcdf_bytes(0)
-    n_fit = (free - extra - netcdf_bytes(0)) // per_sample
+    per_sample = size(1) - size(0)
+    n_fit = (free - extra - size(0)) // per_sample
     t_fit = (n_fit - 2) * cfg.run.output_dt
     if t_fit > 0:
         n, t_stop = predicted_samples(cfg, coarse=True, t_limit=t_fit)
-    need = netcdf_bytes(n) + extra
+    need = size(n) + extra
     if need > free:
-        nc_mb = netcdf_bytes(n) / 1e6
+        nc_mb = size(n) / 1e6
         figs = ", and the figures" if figures else ""
         raise ConfigError("--out", f"the run would write about {need / 1e6:.3g} MB (result.nc {nc_mb:.3g} MB: {n} "
                                    f"samples to t = {t_stop:.6g} s{figs}) but {str(out)!r} has {free / 1e6:.3g} MB "

@@ -7,11 +7,11 @@ round-off) plus the work done by the dissipative forces, integrated alongside so
 ``energy + dissipated`` is conserved to the integrator's accuracy.
 
 The integrator is Dormand & Prince's DOP853 (8th order, embedded 5th/3rd order error
-estimate, 7th order dense output), with the coefficient tables taken from scipy so that
-the loop is the same method as ``scipy.integrate.solve_ivp(method="DOP853")``, but runs
-compiled.  The equations are autonomous, so the stage times (scipy's ``C`` table) are not
-needed.  It advances in chunks so that the Python layer can show progress and react to
-Ctrl-C between chunks.
+estimate, 7th order dense output), with scipy's coefficient tables (kept as numbers in
+``core._dop853_tables``, checked against scipy's in the tests) so that the loop is the same
+method as ``scipy.integrate.solve_ivp(method="DOP853")``, but runs compiled.  The equations
+are autonomous, so the stage times (scipy's ``C`` table) are not needed.  It advances in
+chunks so that the Python layer can show progress and react to Ctrl-C between chunks.
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ import math
 
 import numba
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _dop
 
+from eulerdisk.core import _dop853_tables as _dop
 from eulerdisk.core._generated import (
     contact_force,
     dissipation_power,
@@ -73,7 +73,7 @@ DOP_B = np.ascontiguousarray(_dop.B)
 DOP_E3 = np.ascontiguousarray(_dop.E3)
 DOP_E5 = np.ascontiguousarray(_dop.E5)
 DOP_D = np.ascontiguousarray(_dop.D)
-DOP_A_EXTRA = np.ascontiguousarray(_dop.A[_dop.N_STAGES + 1 :])
+DOP_A_EXTRA = np.ascontiguousarray(_dop.A_EXTRA)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
