@@ -75,7 +75,7 @@ def test_write_figures_writes_friction_ratio_and_the_band(slipping, tmp_path):
     s = slipping.summary
     assert s["slip_onset_s"] == pytest.approx(24.11, abs=0.01)
     paths = plots.write_figures(slipping, tmp_path)
-    assert [p.stem for p in paths] == FIGURES
+    assert [p.stem for p in paths] == list(plots.FIGURE_NAMES[False])  # the toy: physical units
     assert all(p.parent == tmp_path and p.read_bytes()[:8] == PNG and p.stat().st_size > 1000 for p in paths)
     assert not list(tmp_path.glob(".*"))  # no temporary files left
     fig = plots.theta_figure(slipping.dataset, slipping.config)
@@ -143,3 +143,82 @@ def test_friction_ratio_lines(slipping, rolling):
     fig = plots.friction_ratio_figure(flat, rolling.config)
     assert fig.axes[0].get_yscale() == "linear"
     _close(fig)
+
+
+# ----------------------------------------------------------------------------------------------
+# drawing that costs the same for 10^4 and 10^6 samples; the axes of the paper and of the others
+# ----------------------------------------------------------------------------------------------
+def _spiky(n: int, seed: int = 1):
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 98.0, n)
+    y = np.sin(t**1.5) + 1e-3 * rng.standard_normal(n)
+    y[rng.integers(0, n, 7)] += rng.choice([-5.0, 5.0], 7)  # isolated one-sample spikes
+    return t, y
+
+
+@pytest.mark.parametrize("n", [10_000, 1_000_000])
+def test_the_envelope_keeps_every_bins_extremes(n):
+    """The points drawn are samples of the data (indices), the first and the last among them, and
+    in each of the ENVELOPE_BINS bins the bin's minimum and maximum: so the global extremes, and
+    the one-sample spikes, are drawn. Their count does not grow with the data's."""
+    t, y = _spiky(n)
+    i = plots.envelope_indices(t, y)
+    assert np.all(np.diff(i) > 0) and i[0] == 0 and i[-1] == n - 1
+    assert y[i].max() == y.max() and y[i].min() == y.min()
+    if n <= 4 * plots.ENVELOPE_BINS:
+        assert i.size == n
+        return
+    assert i.size <= 2 * plots.ENVELOPE_BINS + 2
+    edges = np.linspace(t[0], t[-1], plots.ENVELOPE_BINS + 1)
+    b = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, plots.ENVELOPE_BINS - 1)
+    kept = np.zeros(n, dtype=bool)
+    kept[i] = True
+    for k in np.random.default_rng(0).choice(plots.ENVELOPE_BINS, 50, replace=False):
+        inside = np.flatnonzero(b == k)
+        assert kept[inside[np.argmax(y[inside])]] or np.max(y[inside][kept[inside]]) == y[inside].max()
+        assert kept[inside[np.argmin(y[inside])]] or np.min(y[inside][kept[inside]]) == y[inside].min()
+
+
+def test_the_envelope_keeps_gaps():
+    """NaN (the friction ratio in flight) stays in the drawn series where the data has it."""
+    t, y = _spiky(200_000)
+    y[50_000:60_000] = np.nan
+    i = plots.envelope_indices(t, y)
+    assert np.isnan(y[i]).any()
+    assert np.nanmax(y[i]) == np.nanmax(y) and np.nanmin(y[i]) == np.nanmin(y)
+
+
+def test_a_figure_of_a_million_samples_draws_what_one_of_ten_thousand_does(rolling):
+    """The w1 figure of a run with 10^6 samples draws at most 2 ENVELOPE_BINS + 2 points, as one
+    of 10^4 does (no wall clock: the drawn points are what the cost scales with)."""
+    import xarray as xr
+
+    counts = {}
+    for n in (10_000, 1_000_000):
+        t, y = _spiky(n)
+        ds = xr.Dataset({v: ("t", y * 1e-6) for v in rolling.dataset.data_vars if rolling.dataset[v].dims == ("t",)},
+                        coords={"t": t})
+        ds["contact_state"] = ("t", np.zeros(n, dtype=np.int8))
+        fig, ax = plots._figure()
+        (line,) = plots.plot_envelope(ax, ds["t"].values, ds["w1"].values)
+        counts[n] = line.get_xdata().size
+        assert line.get_ydata().max() == ds["w1"].values.max()
+        _close(fig)
+    assert counts[10_000] <= 2 * plots.ENVELOPE_BINS + 2 and counts[1_000_000] <= 2 * plots.ENVELOPE_BINS + 2
+
+
+def test_the_papers_disk_on_the_papers_axes_the_others_in_physical_units(rolling, slipping, tmp_path):
+    """The paper's disk (also with E halved, also with another friction) on k t and the scaled
+    forces; the toy, and the paper's preset with another radius, in seconds and newtons."""
+    cfg = rolling.config
+    assert plots.paper_axes(cfg)
+    assert plots.paper_axes(eulerdisk.load_preset("pseudosteady-soft"))
+    assert plots.paper_axes(eulerdisk.load_preset("nonsteady").replace({"contact.model": "coulomb", "contact.mu": 0.4}))
+    assert not plots.paper_axes(cfg.replace({"disk.radius": 0.3}))
+    assert not plots.paper_axes(slipping.config)
+    assert plots.figure_names(cfg) == plots.FIGURE_NAMES[True]
+    paper = plots.write_figures(rolling, tmp_path / "paper")
+    assert [p.stem for p in paper] == list(plots.FIGURE_NAMES[True])
+    assert plots.si_scale(np.array([2.2e-9, -2.7e-9]), "m") == (1e9, "nm")
+    assert plots.si_scale(np.array([0.0, 3.2e-5]), "m") == (1e6, "µm")
+    assert plots.si_scale(np.zeros(3), "m") == (1.0, "m")

@@ -6,9 +6,14 @@ folder; ``equations`` prints the symbolic model (it needs sympy, the only subcom
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import functools
+import json
 import shutil
 import sys
+import threading
+import time
 from pathlib import Path
 
 from eulerdisk.cli.common import (
@@ -24,7 +29,54 @@ from eulerdisk.cli.common import (
 from eulerdisk.config import ConfigError
 
 
+def prefetch(figures: bool) -> threading.Thread:
+    """Import, in a background thread, what writing the outputs needs (xarray and netCDF4; with
+    ``figures`` matplotlib's Figure, its Agg canvas and tsdownsample): the run's compiled loop
+    releases the GIL (``nogil``), so these imports, 1.2 s of a fresh process, proceed while the disk
+    is integrated instead of after it. The main thread's own imports of them wait for the thread's
+    (Python's per-module import locks); an import that fails here fails again, with its
+    traceback, where it is needed."""
+
+    def work() -> None:
+        with contextlib.suppress(Exception):
+            import netCDF4  # noqa: F401
+            import xarray  # noqa: F401
+
+            if figures:
+                import matplotlib.backends.backend_agg  # noqa: F401
+                import matplotlib.figure  # noqa: F401
+                import tsdownsample  # noqa: F401
+
+    th = threading.Thread(target=work, name="eulerdisk-prefetch", daemon=True)
+    th.start()
+    return th
+
+
+class Timings:
+    """Wall-clock time of the stages of one ``eulerdisk run`` (``--timings``)."""
+
+    def __init__(self) -> None:
+        self.t0 = time.perf_counter()
+        self.last = self.t0
+        self.stages: dict[str, float] = {}
+
+    def mark(self, stage: str) -> None:
+        now = time.perf_counter()
+        self.stages[stage] = self.stages.get(stage, 0.0) + now - self.last
+        self.last = now
+
+    def line(self, integration_s: float) -> str:
+        st = dict(self.stages)
+        parts = [f"{k} {v:.3f} s" for k, v in st.items()]
+        return (f"timings: {', '.join(parts)} (of which integration {integration_s:.3f} s); "
+                f"command {self.last - self.t0:.3f} s after the interpreter and the CLI's imports")
+
+    def as_dict(self, integration_s: float) -> dict[str, float]:
+        return {**self.stages, "integration": integration_s, "command": self.last - self.t0}
+
+
 def run_run(args) -> int:
+    timings = Timings()
     from eulerdisk.result import atomic_write_bytes, netcdf_bytes
     from eulerdisk.simulation import simulate
 
@@ -39,11 +91,14 @@ def run_run(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise ConfigError("--out", f"cannot create {str(out)!r}: {e.strerror or e}") from None
+    prefetch(figures=not args.no_figures)
+    timings.mark("setup")
     try:
         result = simulate(cfg, progress=not args.quiet)
     except ArithmeticError as e:  # raised inside the compiled kernels: a solver failure, not a usage error
         print(f"eulerdisk: solver failed: {type(e).__name__}: {e} (no result written)", file=sys.stderr)
         return EXIT_FAILED
+    timings.mark("simulate")
     s = result.summary
     fig_dir = out / "figures"
     nc = out / "result.nc"
@@ -57,7 +112,9 @@ def run_run(args) -> int:
         with writing(nc, netcdf_bytes(result.dataset.sizes["t"], precision=cfg.run.output_precision),
                      note=f"the run's summary is in {str(out / 'summary.json')!r} and its config in "
                           f"{str(out / 'config.toml')!r}; its time series were not written"):
+            timings.mark("summary")
             result.to_netcdf(nc)
+        timings.mark("netcdf")
     except KeyboardInterrupt:
         print(f"eulerdisk: interrupted{signal_words()} while writing the result to {out}; the files there are "
               f"complete or absent, never half-written", file=sys.stderr)
@@ -75,12 +132,17 @@ def run_run(args) -> int:
         try:
             with writing(fig_dir, note=f"result.nc, summary.json and config.toml are complete in {out}"):
                 figs = write_figures(result, fig_dir)
+            timings.mark("figures")
         except KeyboardInterrupt:
             print(f"eulerdisk: interrupted while writing the figures; result.nc, summary.json and config.toml "
                   f"are complete in {out}", file=sys.stderr)
             return EXIT_INTERRUPTED
     if not args.quiet:
         print(f"wrote {out}/result.nc, summary.json, config.toml" + (f" and {len(figs)} figures" if figs else ""))
+    if args.timings:
+        print(timings.line(float(s["wall_s"])), file=sys.stderr)
+    if args.timings_json:
+        atomic_write_bytes(args.timings_json, (json.dumps(timings.as_dict(float(s["wall_s"]))) + "\n").encode())
     if s["status"] == "interrupted":
         print(f"eulerdisk: interrupted{signal_words()}: partial result (t <= {fmt(s['t_final_s'], '.6g')} s) "
               f"written to {out}",
@@ -216,6 +278,9 @@ def register(sub) -> None:
     r.add_argument("--force", action="store_true", help="overwrite an existing output folder")
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     r.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    r.add_argument("--timings", action="store_true",
+                   help="print the wall time of each stage (setup, simulate, summary, netcdf, figures) on stderr")
+    r.add_argument("--timings-json", metavar="FILE", help=argparse.SUPPRESS)  # benchmarks/bench_outputs.py
     r.set_defaults(func=run_run)
     p = sub.add_parser("presets", help="list the presets, one line each")
     p.set_defaults(func=run_presets)
