@@ -316,7 +316,8 @@ def short_run(tmp_path_factory):
 
 def test_run_succeeds_and_reports(short_run):
     assert short_run["rc"] == 0
-    assert short_run["err"] == ""
+    # nothing but, if this is the first run since the kernels changed, numba's compile notice
+    assert [ln for ln in short_run["err"].replace("\r", "\n").splitlines() if ln.strip() and "compil" not in ln] == []
     out = short_run["out"]
     assert "pseudosteady: status completed" in out and "t = 0.2 s" in out
     assert f"wrote {short_run['dir']}/result.nc, summary.json, config.toml and {len(FIGURES)} figures" in out

@@ -184,6 +184,106 @@ class _Progress:
             self.bar.close()
 
 
+class compile_notice:
+    """Say on stderr why the first run after an install (or an upgrade) waits: numba compiles the
+    kernels the run calls, once, and caches them on disk. A context manager; nested uses are one.
+
+    Listens to numba's ``numba:compile`` events, which fire only when a kernel is really compiled
+    (never for one loaded from the cache), so that a run with every kernel cached prints nothing.
+    At the first compilation it prints one line (what, why, where it is cached), then a bar of the
+    kernels compiled out of the compiled core's (only those the run calls are compiled, in the
+    order it calls them), and at the end how many it compiled and in how long. ``enabled=False``
+    says nothing (``eulerdisk run --quiet``, and :func:`simulate` without ``progress``).
+    """
+
+    _active = 0
+
+    def __init__(self, enabled: bool = True, stream=None):
+        self.enabled = enabled
+        self.stream = stream if stream is not None else sys.stderr
+        self.count = 0
+        self.t0: float | None = None
+        self.bar = None
+        self.depth = 0
+        self._listener = None
+
+    def __enter__(self):
+        if not self.enabled:
+            return self
+        if compile_notice._active:
+            compile_notice._active += 1
+            return self
+        compile_notice._active = 1
+        from numba.core import event
+
+        notice = self
+
+        class _Listener(event.Listener):
+            def on_start(self, ev):
+                notice._start(ev.data)
+
+            def on_end(self, ev):
+                notice._end(ev.data)
+
+        self._listener = _Listener()
+        event.register("numba:compile", self._listener)
+        return self
+
+    def __exit__(self, *exc):
+        if not self.enabled:
+            return False
+        compile_notice._active -= 1
+        if self._listener is None:
+            return False
+        from numba.core import event
+
+        event.unregister("numba:compile", self._listener)
+        if self.bar is not None:
+            self.bar.close()
+        if self.t0 is not None:
+            took = time.perf_counter() - self.t0
+            print(f"eulerdisk: compiled {self.count} kernels in {took:.1f} s (the run's wall_s includes it); later "
+                  f"runs load them from the cache", file=self.stream, flush=True)
+        return False
+
+    @staticmethod
+    def core_kernels() -> int:
+        """The number of compiled functions of the package's core (``eulerdisk.core.*``)."""
+        from numba.core.registry import CPUDispatcher
+
+        return sum(isinstance(v, CPUDispatcher) and getattr(v.py_func, "__module__", "") == name
+                   for name, mod in list(sys.modules.items()) if name.startswith("eulerdisk.core") and mod
+                   for v in vars(mod).values())
+
+    def _start(self, data) -> None:
+        self.depth += 1
+        if self.t0 is not None:
+            return
+        self.t0 = time.perf_counter()
+        disp = data.get("dispatcher")
+        where = ""
+        cache = getattr(disp, "_cache", None)
+        path = getattr(cache, "_cache_path", None)
+        if path:
+            where = f" (cached in {path})"
+        print(f"eulerdisk: compiling the numerical kernels with numba, once after an install or an upgrade"
+              f"{where}; this takes a minute or two", file=self.stream, flush=True)
+        from tqdm import tqdm
+
+        self.bar = tqdm(total=self.core_kernels(), unit="kernel", file=self.stream, leave=False,
+                        bar_format="{desc}{n}/{total} kernels [{elapsed}] {postfix}", desc="compiling: ")
+
+    def _end(self, data) -> None:
+        self.depth -= 1
+        disp = data.get("dispatcher")
+        if not getattr(getattr(disp, "py_func", None), "__module__", "").startswith("eulerdisk."):
+            return  # numba's own overloads (np.empty, ...), compiled along with the kernels
+        self.count += 1
+        if self.bar is not None:
+            self.bar.set_postfix_str(disp.__name__, refresh=False)
+            self.bar.update(1)
+
+
 def _append_sample(out_t: np.ndarray, out_y: np.ndarray, k: int, t: float, y: np.ndarray):
     """Write ``(t, y)`` as sample ``k`` (the state where a run stopped), growing the buffers if
     they are full; returns ``(out_t, out_y, k + 1)``."""
@@ -647,9 +747,10 @@ def simulate(config: Config, *, progress: bool = False):
     old = None
     if progress and signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         old = signal.signal(signal.SIGINT, signal.default_int_handler)
-    try:
-        raw = integrate(config, progress=progress)
-    finally:
-        if old is not None:
-            signal.signal(signal.SIGINT, old)
-    return Result.from_raw(config, raw)
+    with compile_notice(enabled=progress):
+        try:
+            raw = integrate(config, progress=progress)
+        finally:
+            if old is not None:
+                signal.signal(signal.SIGINT, old)
+        return Result.from_raw(config, raw)

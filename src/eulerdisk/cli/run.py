@@ -86,7 +86,7 @@ def run_run(args) -> int:
         raise ConfigError("--out", f"{str(out)!r} exists and is not a folder")
     if out.exists() and any(out.iterdir()) and not args.force:
         raise ConfigError("--out", f"{str(out)!r} exists and is not empty; pass --force to overwrite it")
-    check_room(cfg, out, figures=not args.no_figures)  # before anything is created
+    check_room(cfg, out, figures=not args.no_figures, quiet=args.quiet)  # before anything is created
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
@@ -170,7 +170,7 @@ def print_model_warnings(cfg, summary: dict) -> None:
 FIGURES_ALLOWANCE_BYTES = 1024**2
 
 
-def check_room(cfg, out: Path, figures: bool) -> None:
+def check_room(cfg, out: Path, figures: bool, quiet: bool = False) -> None:
     """Refuse at once (exit 2) a run whose outputs cannot fit in the free space of ``out``.
 
     The estimate is the NetCDF's uncompressed size (an upper bound of the compressed file's)
@@ -200,7 +200,10 @@ def check_room(cfg, out: Path, figures: bool) -> None:
     n_fit = (free - extra - size(0)) // per_sample
     t_fit = (n_fit - 2) * cfg.run.output_dt
     if t_fit > 0:
-        n, t_stop = predicted_samples(cfg, coarse=True, t_limit=t_fit)
+        from eulerdisk.simulation import compile_notice
+
+        with compile_notice(enabled=not quiet):
+            n, t_stop = predicted_samples(cfg, coarse=True, t_limit=t_fit)
     need = size(n) + extra
     if need > free:
         nc_mb = size(n) / 1e6
@@ -277,7 +280,7 @@ def register(sub) -> None:
     r.add_argument("--out", metavar="DIR", help="output folder (default out/<preset>)")
     r.add_argument("--force", action="store_true", help="overwrite an existing output folder")
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
-    r.add_argument("--quiet", action="store_true", help="no progress bar or summary line")
+    r.add_argument("--quiet", action="store_true", help="no progress bar, compile notice or summary line")
     r.add_argument("--timings", action="store_true",
                    help="print the wall time of each stage (setup, simulate, summary, netcdf, figures) on stderr")
     r.add_argument("--timings-json", metavar="FILE", help=argparse.SUPPRESS)  # benchmarks/bench_outputs.py
