@@ -23,7 +23,7 @@ def nonsteady():
 
 
 def rotation_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
-    """A = Rz(phi) Rx(theta) Rz(psi), written out again for the tests (MODEL.md sec. 1)."""
+    """A = Rz(phi) Rx(theta) Rz(psi), written out again for the tests (docs/model.md sec. 1)."""
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
     cp, sp_ = math.cos(psi), math.sin(psi)

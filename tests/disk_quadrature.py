@@ -1,6 +1,6 @@
 """Quadrature over the deformed disk, for the tests' independent routes (Newton-Euler, energies).
 
-Written from MODEL.md secs. 1-3 alone, without ``eulerdisk.model``: the placement
+Written from docs/model.md secs. 1-3 alone, without ``eulerdisk.model``: the placement
 ``x = r1 + A (X, Y, Z + w1 f)``, ``f = 1 - (X^2 + Y^2)/R^2``, ``A = Rz(phi) Rx(theta) Rz(psi)``, and
 its velocity ``v = r1' + A' (X, Y, Z + w1 f) + A (0, 0, w1' f)`` with ``A'`` by the product rule.
 The rule is Gauss-Legendre in r (weight r dr), uniform in the angle and Gauss-Legendre in Z: exact
@@ -62,7 +62,7 @@ def points(R, c, thickness=True):
     """Material points ``(X, Y, Z)`` (3, n) of the disk and their volume weights (sum pi R^2 c).
 
     ``thickness=False``: the midsurface (Z = 0) with the weights of the whole thickness, i.e. the
-    thin-disk model of MODEL.md sec. 3 without the rotary inertia of the thickness."""
+    thin-disk model of docs/model.md sec. 3 without the rotary inertia of the thickness."""
     X = R * UNIT_R * np.cos(UNIT_ANGLE)
     Y = R * UNIT_R * np.sin(UNIT_ANGLE)
     w = UNIT_W * R**2 * c

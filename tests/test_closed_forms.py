@@ -38,13 +38,13 @@ def _preset(name):
 
 # ------------------------------------------------------------------------------------------ k
 def _k(nu, E, rho, c, R):
-    """``k = sqrt(nu E / (rho c R))`` [1/s] (MODEL.md sec. 7)."""
+    """``k = sqrt(nu E / (rho c R))`` [1/s] (docs/model.md sec. 7)."""
     return math.sqrt(nu * E / (rho * c * R))
 
 
 def test_k_from_its_definition():
     """The paper prints k = 38 383 1/s for its steel disk and 27 141 1/s with E halved.  From
-    the definition with the paper's numbers (MODEL.md sec. 9: nu = 0.30, E = 193 GPa,
+    the definition with the paper's numbers (docs/model.md sec. 9: nu = 0.30, E = 193 GPa,
     rho = 7860 kg/m^3, c = 0.01 m, R = 0.5 m): sqrt(0.3 * 193e9 / (7860 * 0.01 * 0.5)) =
     sqrt(1.47328e9) = 38 383.4 1/s, and sqrt(0.3 * 96.5e9 / 39.3) = 27 141.3 1/s.  The presets
     hold these numbers, and a run stores that k in its summary and its Dataset's attributes.
@@ -64,7 +64,7 @@ def test_k_from_its_definition():
 
 def test_k_twin_the_other_readings_of_the_garbled_formula_differ():
     """Must-fail twin: the readings of the paper's garbled formula that a mistake could take.
-    Without nu, sqrt(E / (rho c R)) = 70 078 1/s, not the printed 38 383.  MODEL.md's second
+    Without nu, sqrt(E / (rho c R)) = 70 078 1/s, not the printed 38 383.  docs/model.md's second
     candidate sqrt(15 E / rho) / R gives the paper's value too but not the toy's: there the two
     differ by 7.7%, and the package takes the nu form."""
     assert abs(math.sqrt(193e9 / (7860 * 0.01 * 0.5)) - 38383) > 3e4
@@ -93,7 +93,7 @@ def test_bending_stiffness_from_the_plate_energy():
     4 D (1 + nu) w1^2/R^4, and over the area pi R^2:
         Ve = 4 pi D (1 + nu) w1^2 / R^2 = pi E c^3 w1^2 / (3 (1 - nu) R^2),
         K = d^2 Ve/d w1^2 = 2 pi E c^3 / (3 (1 - nu) R^2)
-    (the package's ``bending_stiffness``; equal to MODEL.md's Ve = m E c^2 w1^2/(3 rho (1-nu) R^4)
+    (the package's ``bending_stiffness``; equal to docs/model.md's Ve = m E c^2 w1^2/(3 rho (1-nu) R^4)
     with m = rho pi R^2 c).  The Gaussian-curvature term does not integrate to zero here (it is a
     boundary term, and the rim is a free edge): D/2 integral (lap w)^2 alone gives
     16 pi D / R^2 = 2/(1 + nu) K, 54% more for nu = 0.3.
@@ -365,7 +365,7 @@ def test_nutation_closed_form_against_the_linearisation(name, theta0, b_over_R, 
         (C + m R^2) w3' - m R^2 w1 w2 = 0.
     Steady motion (w1 = 0) with psi' = -phi' (cos theta + b/R), i.e. w3 = -phi' b / R:
         phi'^2 = m g R cos theta / (A sin theta cos theta + (C + m R^2) sin theta b / R)
-    (for the thin disk, g cot theta / (R cos theta/4 + 3 b/2), MODEL.md sec. 8).  Perturb
+    (for the thin disk, g cot theta / (R cos theta/4 + 3 b/2), docs/model.md sec. 8).  Perturb
     theta = theta0 + x: the second and third equations integrate to w2 = w20 + y x and
     w3 = w30 + z x with y = (C/A) w30 - w20 cot theta0, z = m R^2 w20 / (C + m R^2); the first
     then reads (A + m R^2) x'' + k x = 0 with
@@ -404,7 +404,7 @@ def _simulated_nutation(cfg, t_end, dt):
                          "solver.atol": 1e-14, "run.theta_min_deg": 1e-3})
     nu0, _ = _nutation_of(cfg)
     # the steady motion of the model integrated (with rotary inertia the pseudosteady launch,
-    # MODEL.md's thin-disk phi', is not steady: the toy would nutate by 5e-3 rad)
+    # docs/model.md's thin-disk phi', is not steady: the toy would nutate by 5e-3 rad)
     y0 = steady_state(cfg).y.copy()
     y0[7] = 1e-4 * nu0
     raw = _run_compiled(cfg, y0, parameter_vector(cfg), False)

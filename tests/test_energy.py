@@ -1,4 +1,4 @@
-"""Energy balance (MODEL.md sec. 6): conserved without dissipation; with it, the work of the
+"""Energy balance (docs/model.md sec. 6): conserved without dissipation; with it, the work of the
 dissipative moment and damping accounts for the loss.
 
 Tolerance 1e-9 (relative to H(0)): the issue's requirement.  With rtol = 1e-10 the

@@ -1,6 +1,6 @@
 """Linearised natural frequencies against the frequencies of simulated runs.
 
-The bending mode starts out of equilibrium (w1 = 0, MODEL.md sec. 8), so a conservative
+The bending mode starts out of equilibrium (w1 = 0, docs/model.md sec. 8), so a conservative
 run rings at its natural frequency about the quasi-static deflection.  The frequency is
 measured from the spectrum of w1 (Hann window, 16x zero padding, parabolic peak
 interpolation: resolution ~0.02 Hz at 84 Hz, far below the 1% tolerance the issue sets).

@@ -1,4 +1,4 @@
-"""The symbolic model against MODEL.md's closed forms (sections 3-5)."""
+"""The symbolic model against docs/model.md's closed forms (sections 3-5)."""
 
 import pytest
 
@@ -18,7 +18,7 @@ def _d(s, e):
 
 
 def test_kinetic_energy_integrated_equals_closed_form(s):
-    """T integrated over the disk (eq. 5) equals MODEL.md's closed form; the Z^2 moment is
+    """T integrated over the disk (eq. 5) equals docs/model.md's closed form; the Z^2 moment is
     exactly m c^2/24 |a3'|^2."""
     T = en.kinetic_energy(s)
     closed = en.kinetic_energy_closed_form(s)
@@ -76,7 +76,7 @@ def test_angular_velocity_and_dissipative_forces(s):
     assert sp.simplify(om[0] - d(theta)) == 0
     assert sp.simplify(om[1] + d(psi) * sp.sin(theta)) == 0
     assert sp.simplify(om[2] - d(phi) - d(psi) * sp.cos(theta)) == 0
-    # an odd sign function stands in for sgn: MODEL.md's forms use sgn(psi' sin theta)
+    # an odd sign function stands in for sgn: docs/model.md's forms use sgn(psi' sin theta)
     sgn = sp.sign
     Q = en.dissipative_forces(s, sgn)
     p = s.params

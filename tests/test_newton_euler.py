@@ -103,7 +103,7 @@ def _momenta(y, p, c=None, shape=True):
 
 
 def _contact_point(y, R):
-    """P = r1 + R (sin phi cos theta, -cos phi cos theta, -sin theta) (MODEL.md sec. 4)."""
+    """P = r1 + R (sin phi cos theta, -cos phi cos theta, -sin theta) (docs/model.md sec. 4)."""
     return np.array([y[0], y[1], R * math.sin(y[3])]) + R * np.array(
         [math.sin(y[2]) * math.cos(y[3]), -math.cos(y[2]) * math.cos(y[3]), -math.sin(y[3])])
 

@@ -2,7 +2,7 @@
 the package's derivation.
 
 - Energies: T, Vg and Ve recomputed from the Dataset's positions and velocities by quadrature
-  over the disk (``disk_quadrature``: the placement of MODEL.md sec. 2, no ``eulerdisk.model``),
+  over the disk (``disk_quadrature``: the placement of docs/model.md sec. 2, no ``eulerdisk.model``),
   against the stored ``kinetic_energy``, ``gravity_energy``, ``elastic_energy``; and the energy
   balance closed with the dissipated power recomputed from the moment law (eq. 11) and the
   angular velocity of the quadrature's rotation matrices, not from the package's generalised
@@ -75,7 +75,7 @@ def test_stored_energies_twin(runs, case, mistake):
 def _dissipated_power(ds, cfg, d=None):
     """-M . omega + beta w1'^2 with M = -sum d_i sgn(omega . e_i) e_i (eq. 11, the package's
     tanh treatment of sgn), omega from omega~ = A' A^T of the stored angles, e_1, e_2, e_3 the
-    frame after the first Euler rotation (MODEL.md sec. 5)."""
+    frame after the first Euler rotation (docs/model.md sec. 5)."""
     s = dataset_state(ds)
     A, dA = rotation_and_rate(s["phi"], s["theta"], s["psi"], s["phi_dot"], s["theta_dot"], s["psi_dot"])
     W = dA @ np.swapaxes(A, -1, -2)

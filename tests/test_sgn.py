@@ -1,4 +1,4 @@
-"""The sgn of the dissipative moment (MODEL.md sec. 5): results converge as the
+"""The sgn of the dissipative moment (docs/model.md sec. 5): results converge as the
 regularisation width eps -> 0, and both treatments converge to the same motion.
 
 Measured on the 16 s pseudosteady case (theta(16 s), rad):

@@ -1,4 +1,4 @@
-"""Steady rolling of the rigid disk (MODEL.md sec. 8): the closed form is an exact solution."""
+"""Steady rolling of the rigid disk (docs/model.md sec. 8): the closed form is an exact solution."""
 
 import math
 

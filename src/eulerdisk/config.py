@@ -215,7 +215,7 @@ FIELDS: dict[str, tuple[str, str, Any, str]] = {
     "solver.max_step": ("s", "> 0 (or absent)", lambda v, c: v is None or v > 0, "largest step"),
     "model.rigid": ("", "true or false", lambda v, c: True, "freeze w1 = 0 (rigid disk)"),
     "model.rotary_inertia": ("", "true or false", lambda v, c: True,
-                             "keep the m c^2/24 |a3'|^2 term of T (MODEL.md sec. 3)"),
+                             "keep the m c^2/24 |a3'|^2 term of T (docs/model.md sec. 3)"),
     "contact.model": ("", "one of rolling, coulomb", lambda v, c: v in ("rolling", "coulomb"),
                       "rolling: ideal rolling, bilateral (the paper's model); coulomb: unilateral contact with "
                       "Coulomb friction, which can slip, lift off and land (docs/contact.md)"),
@@ -574,7 +574,7 @@ class Config:
 
     @property
     def k_per_s(self) -> float:
-        """The paper's stiffness parameter ``k = sqrt(nu E / (rho c R))`` [1/s] (MODEL.md sec. 7).
+        """The paper's stiffness parameter ``k = sqrt(nu E / (rho c R))`` [1/s] (docs/model.md sec. 7).
 
         For ``nu <= 0`` that formula is undefined and ``sqrt(E / (rho c R))`` is used; ``k``
         only scales the plots' time axes.

@@ -179,7 +179,7 @@ class Result:
             "title": "eulerdisk simulation",
             "config": cfg.to_toml(),
             "k_per_s": cfg.k_per_s,
-            "k_definition": "k = sqrt(nu E / (rho c R)) (MODEL.md sec. 7)",
+            "k_definition": "k = sqrt(nu E / (rho c R)) (docs/model.md sec. 7)",
             "status": summary["status"],
             "message": summary["message"],
             "method": raw.method,

@@ -1,6 +1,6 @@
 """``simulate(config)``: Config -> plain arrays -> compiled core -> :class:`Result`.
 
-Also the initial states of MODEL.md section 8 (pseudosteady, axis spin).
+Also the initial states of docs/model.md sec. 8 (pseudosteady, axis spin).
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ def rotation_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
 
 
 def initial_rates(cfg: Config) -> tuple[float, float, float]:
-    """``(phi', theta', psi')`` at t = 0 (MODEL.md section 8).
+    """``(phi', theta', psi')`` at t = 0 (docs/model.md sec. 8).
 
     pseudosteady: ``phi'^2 = g cot(theta0) / (R cos(theta0)/4 + 3 b/2)``, ``phi' > 0``,
     ``psi' = -phi' (cos theta0 + b/R)``, ``theta' = 0``.

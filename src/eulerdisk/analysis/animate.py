@@ -188,7 +188,7 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
     rr = np.linspace(0.0, R, nr)
     aa = np.linspace(0.0, 2 * np.pi, na)
     RR, AA = np.meshgrid(rr, aa)
-    X, Y = RR * np.sin(AA), -RR * np.cos(AA)  # rim parameter gamma as in MODEL.md sec. 4
+    X, Y = RR * np.sin(AA), -RR * np.cos(AA)  # rim parameter gamma as in docs/model.md sec. 4
     fshape = 1.0 - (X**2 + Y**2) / R**2
 
     # view box: the whole span's centre positions +- R

@@ -2,7 +2,7 @@
 
 The steady motion at inclination ``theta0`` (``theta' = w1' = 0``, constant ``phi'``,
 ``psi'``, ``w1``) is found by solving ``theta'' = w1'' = 0`` for ``phi'`` and ``w1`` with
-``psi' = -phi' (cos theta0 + b/R)`` (MODEL.md sec. 8, extended to the bending mode).
+``psi' = -phi' (cos theta0 + b/R)`` (docs/model.md sec. 8, extended to the bending mode).
 Linearising the reduced equations about it gives the natural frequencies: the nutation
 of ``theta`` and the bending mode ``w1``, both shifted by the rolling.
 """

@@ -1,7 +1,7 @@
 """The paper's figures and the diagnostics of one run (matplotlib, Agg backend).
 
 Scalings as in Villanueva & Epstein (2005), eq. 20: ``k t`` on the time axis, ``w1/R``,
-``psi'/k`` and forces over ``E R c``, with ``k = sqrt(nu E / (rho c R))`` (MODEL.md sec. 7).
+``psi'/k`` and forces over ``E R c``, with ``k = sqrt(nu E / (rho c R))`` (docs/model.md sec. 7).
 """
 
 from __future__ import annotations

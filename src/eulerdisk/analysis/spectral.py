@@ -548,7 +548,7 @@ def _sgn(x: np.ndarray, eps: float, mode: str) -> np.ndarray:
 
 
 def dissipation_powers(result) -> dict[str, np.ndarray]:
-    """Instantaneous dissipated power [W] of each mechanism (MODEL.md sec. 5), from the state.
+    """Instantaneous dissipated power [W] of each mechanism (docs/model.md sec. 5), from the state.
 
     ``P_i = d_i sgn(omega . e_i) (omega . e_i)`` with ``omega . e_1 = theta'``,
     ``omega . e_2 = -psi' sin theta``, ``omega . e_3 = phi' + psi' cos theta`` and the run's

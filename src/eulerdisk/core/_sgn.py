@@ -1,4 +1,4 @@
-"""Numerical treatments of the ``sgn`` in the dissipative moment (MODEL.md section 5).
+"""Numerical treatments of the ``sgn`` in the dissipative moment (docs/model.md sec. 5).
 
 ``sgn_mode``:
 

@@ -99,7 +99,7 @@ N_WORK_ROWS = 19
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _accelerations_into(y, p, rigid, ud, work):
     """Independent accelerations ``u'`` from the reduced equations plus the run-time
-    dissipation model (MODEL.md sec. 6; docs: dissipation models), using the
+    dissipation model (docs/model.md sec. 6; docs: dissipation models), using the
     ``(N_WORK_ROWS, 4)`` array ``work`` for every intermediate.
 
     Returns the power [W] (<= 0) of the model's extra moments (rolling resistance or air),
@@ -173,7 +173,7 @@ def _accelerations(y, p, rigid, ud):
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def rhs(y, p, rigid, dy):
     """Time derivative of the integrator state in the contact state ``p[P_CONTACT_STATE]``
-    (rolling: MODEL.md sec. 6, reduced form; sliding, flight: ``core.free``).
+    (rolling: docs/model.md sec. 6, reduced form; sliding, flight: ``core.free``).
 
     ``rigid`` freezes ``w1`` (``w1 = w1' = 0`` must hold in ``y``): the first three
     reduced equations are then the rigid disk's, from the same derivation.

@@ -5,7 +5,7 @@ generated kernels' own (``p[N_PARAMS:]``) and the integrator state of each conta
 Contact states and their integrator states (the last entries are integrated alongside):
 
 - ``ROLLING`` (11): ``[x1, y1, phi, theta, psi, w1, phi', theta', psi', w1', dissipated]``,
-  the reduced model of MODEL.md sec. 6 (``z1``, ``x1'``, ``y1'``, ``z1'`` eliminated);
+  the reduced model of docs/model.md sec. 6 (``z1``, ``x1'``, ``y1'``, ``z1'`` eliminated);
 - ``SLIDING`` (14): ``[x1, y1, phi, theta, psi, w1, v6, v7, phi', theta', psi', w1',
   dissipated, friction_work]`` (``z1 = R sin(theta)`` eliminated: the gap stays 0; the slip
   velocity of the material point at P in place of ``x1', y1'``: ``core.free.sliding_to_free``),

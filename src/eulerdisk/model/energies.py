@@ -1,4 +1,4 @@
-"""Energies and generalised forces (MODEL.md sections 3 and 5; paper eqs. 5-7, 11-19).
+"""Energies and generalised forces (docs/model.md secs. 3 and 5; paper eqs. 5-7, 11-19).
 
 The kinetic energy is *integrated* over the reference disk from the placement of eq. 3,
 not typed in: the velocity of a material point is a linear combination of the fields
@@ -23,7 +23,7 @@ def _disk_moment(expr: sp.Expr, X: sp.Symbol, Y: sp.Symbol, Z: sp.Symbol, R, c) 
 
 
 def kinetic_energy(s: Symbols) -> sp.Expr:
-    """``T = rho/2 * integral |dx/dt|^2 dV`` (paper eq. 5, MODEL.md section 3).
+    """``T = rho/2 * integral |dx/dt|^2 dV`` (paper eq. 5, docs/model.md sec. 3).
 
     The ``Z^2`` moment (rotary inertia of the thickness, order ``c^2``) is multiplied by
     the flag ``rotary``: 0 is the paper's thin-disk model, 1 keeps it.
@@ -64,7 +64,7 @@ def kinetic_energy(s: Symbols) -> sp.Expr:
 
 
 def kinetic_energy_closed_form(s: Symbols) -> sp.Expr:
-    """MODEL.md section 3's closed form of T (thin disk), typed from MODEL.md for the test
+    """docs/model.md sec. 3's closed form of T (thin disk), typed from docs/model.md for the test
     that checks the integration above against it."""
     x1, y1, z1, phi, theta, psi, w1 = s.q
     p = s.params
@@ -111,7 +111,7 @@ def elastic_potential(s: Symbols) -> sp.Expr:
 
 
 def elastic_potential_closed_form(s: Symbols) -> sp.Expr:
-    """MODEL.md's ``Ve = m E c^2 w1^2 / (3 rho (1 - nu) R^4)``."""
+    """docs/model.md's ``Ve = m E c^2 w1^2 / (3 rho (1 - nu) R^4)``."""
     p = s.params
     return p["m"] * p["E"] * p["c"] ** 2 * s.q[6] ** 2 / (3 * p["rho"] * (1 - p["nu"]) * p["R"] ** 4)
 

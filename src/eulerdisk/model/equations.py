@@ -1,4 +1,4 @@
-"""Equations of motion with the contact force as Lagrange multipliers (MODEL.md section 6).
+"""Equations of motion with the contact force as Lagrange multipliers (docs/model.md sec. 6).
 
 Route: Lagrange's equations for the 7 coordinates with the three constraints
 (paper eqs. 13-19), then elimination of the constrained rates (the Routh-Voss / Kane
@@ -121,7 +121,7 @@ def _to_plain(expr, sub):
 
 
 def derive() -> Equations:
-    """Derive the equations of motion (MODEL.md section 6) from the energies and constraints."""
+    """Derive the equations of motion (docs/model.md sec. 6) from the energies and constraints."""
     s = make_symbols()
     q, qd, qdd, sub = _plain(s)
     P = s.params

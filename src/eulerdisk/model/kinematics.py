@@ -1,4 +1,4 @@
-"""Kinematics of the deformable disk (MODEL.md sections 1, 2 and 4; paper eqs. 1-4, 8-10).
+"""Kinematics of the deformable disk (docs/model.md secs. 1, 2 and 4; paper eqs. 1-4, 8-10).
 
 Symbolic (sympy) only: this module is used to *derive* the numeric kernels and is never
 imported by a simulation.
@@ -12,12 +12,12 @@ import sympy as sp
 
 
 def rot_z(a: sp.Expr) -> sp.Matrix:
-    """Rotation about z by ``a`` (MODEL.md section 1)."""
+    """Rotation about z by ``a`` (docs/model.md sec. 1)."""
     return sp.Matrix([[sp.cos(a), -sp.sin(a), 0], [sp.sin(a), sp.cos(a), 0], [0, 0, 1]])
 
 
 def rot_x(a: sp.Expr) -> sp.Matrix:
-    """Rotation about x by ``a`` (MODEL.md section 1)."""
+    """Rotation about x by ``a`` (docs/model.md sec. 1)."""
     return sp.Matrix([[1, 0, 0], [0, sp.cos(a), -sp.sin(a)], [0, sp.sin(a), sp.cos(a)]])
 
 
@@ -39,7 +39,7 @@ def make_symbols() -> Symbols:
         n: sp.Symbol(n, positive=True)
         for n in ("m", "R", "c", "g", "E", "nu", "rho", "d1", "d2", "d3", "beta", "eps")
     }
-    # 1 to keep the rotary-inertia terms of order c^2 (MODEL.md section 3), 0 to drop them.
+    # 1 to keep the rotary-inertia terms of order c^2 (docs/model.md sec. 3), 0 to drop them.
     params["rotary"] = sp.Symbol("rotary", nonnegative=True)
     return Symbols(t=t, q=q, params=params)
 
@@ -62,7 +62,7 @@ def placement(s: Symbols, X: sp.Symbol, Y: sp.Symbol, Z: sp.Symbol) -> sp.Matrix
 
 
 def contact_point_offset(s: Symbols) -> sp.Matrix:
-    """``rP - r1`` for the lowest rim point, rim parameter ``gamma_P = -psi`` (MODEL.md section 4)."""
+    """``rP - r1`` for the lowest rim point, rim parameter ``gamma_P = -psi`` (docs/model.md sec. 4)."""
     _, _, _, phi, theta, psi, _ = s.q
     R = s.params["R"]
     gamma = -psi
@@ -112,7 +112,7 @@ def holonomic_constraint(s: Symbols) -> sp.Expr:
 
 
 def angular_velocity_components(s: Symbols) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """``omega . e_i`` in the frame after the first Euler rotation (MODEL.md section 5).
+    """``omega . e_i`` in the frame after the first Euler rotation (docs/model.md sec. 5).
 
     Derived from ``omega_tilde = A' A^T`` rather than typed, and projected on
     ``e_1 = (cos phi, sin phi, 0)``, ``e_2 = (-sin phi, cos phi, 0)``, ``e_3 = (0, 0, 1)``.

@@ -1,7 +1,7 @@
 """``eulerdisk reproduce``: run the paper's cases, redraw its figures 3-11, test its claims.
 
 Villanueva & Epstein, *Vibrations of Euler's disk*, Phys. Rev. E 71, 066609 (2005). The claims
-are those of MODEL.md section 10, split as in the issue into eight measurable ones. Each is
+are those of docs/model.md sec. 10, split as in the issue into eight measurable ones. Each is
 tested by a stated estimator and gets a verdict (``reproduced``, ``partly``, ``not reproduced``)
 by a stated rule; the numbers go to ``claims.json`` and are printed, with 4 significant digits,
 in ``report.md`` and the self-contained ``report.html`` (figures, sound and animation inline).

@@ -46,7 +46,7 @@ from eulerdisk.analysis.report.measure import (
 
 @register
 def vibration_is_initiated(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 1 (MODEL.md sec. 10, 1): the vibration of w1 about its quasi-static sag."""
+    """Claim 1 (docs/model.md sec. 10, 1): the vibration of w1 about its quasi-static sag."""
     from eulerdisk.analysis import spectral as sp
 
     r = runs["pseudosteady"]
@@ -92,7 +92,7 @@ def vibration_is_initiated(runs: dict[str, Any], a: Analysis) -> Claim:
 
 @register
 def two_frequencies_in_w1(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 2 (MODEL.md sec. 10, 1): the forced and the natural frequency in w1, and what damps the latter."""
+    """Claim 2 (docs/model.md sec. 10, 1): the forced and the natural frequency in w1, and what damps the latter."""
     from eulerdisk.analysis import spectral as sp
 
     r = runs["pseudosteady"]
@@ -202,7 +202,7 @@ def two_frequencies_in_w1(runs: dict[str, Any], a: Analysis) -> Claim:
 
 @register
 def forced_frequency_tracks_contact_point(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 3 (MODEL.md sec. 10, 2): the forced frequency against |psi'|/2 pi and the other candidate rates."""
+    """Claim 3 (docs/model.md sec. 10, 2): the forced frequency against |psi'|/2 pi and the other candidate rates."""
     from scipy.stats import spearmanr
 
     from eulerdisk.analysis import spectral as sp
@@ -282,7 +282,7 @@ def forced_frequency_tracks_contact_point(runs: dict[str, Any], a: Analysis) -> 
 
 @register
 def contact_forces_oscillate_and_friction_grows(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 4 (MODEL.md sec. 10, 3): the contact forces' frequency, the friction's growth, the friction ratio."""
+    """Claim 4 (docs/model.md sec. 10, 3): the contact forces' frequency, the friction's growth, the friction ratio."""
     from eulerdisk.analysis import spectral as sp
 
     r = runs["pseudosteady"]
@@ -371,7 +371,7 @@ def contact_forces_oscillate_and_friction_grows(runs: dict[str, Any], a: Analysi
 
 @register
 def contact_point_path_is_circular(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 5 (MODEL.md sec. 10, 4): a circle fitted to the path of P."""
+    """Claim 5 (docs/model.md sec. 10, 4): a circle fitted to the path of P."""
     r = runs["pseudosteady"]
     R = r.config.disk.radius
     c = Claim(5, "4", "P moves on a roughly circular path",
@@ -409,7 +409,7 @@ def contact_point_path_is_circular(runs: dict[str, Any], a: Analysis) -> Claim:
 
 @register
 def softer_disk_changes_loudness_not_pitch(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 6 (MODEL.md sec. 10, 5): E halved, vibration amplitude and forced frequency compared."""
+    """Claim 6 (docs/model.md sec. 10, 5): E halved, vibration amplitude and forced frequency compared."""
     stiff, soft = runs["pseudosteady"], runs["soft"]
     c = Claim(6, "5", "Halving E increases the vibration but leaves the forced frequency unchanged",
               "Fig. 8 (E halved, k = 27 141 1/s): the magnitude of the vibration increases, the forced frequency "
@@ -458,7 +458,7 @@ def softer_disk_changes_loudness_not_pitch(runs: dict[str, Any], a: Analysis) ->
 
 @register
 def nonsteady_motion_becomes_pseudosteady(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 7 (MODEL.md sec. 10, 6): the nonsteady run's nutation dies down to the pseudosteady state."""
+    """Claim 7 (docs/model.md sec. 10, 6): the nonsteady run's nutation dies down to the pseudosteady state."""
     ns, ps = runs["nonsteady"], runs["pseudosteady"]
     c = Claim(7, "6", "The nonsteady motion settles into pseudosteady motion",
               "Figs 9-11: the nonsteady motion degenerates into pseudosteady motion as theta decreases; the initial "
@@ -509,7 +509,7 @@ def nonsteady_motion_becomes_pseudosteady(runs: dict[str, Any], a: Analysis) -> 
 
 @register
 def contact_is_lost_at_small_angles(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 8 (MODEL.md sec. 10, 7): does the normal force of the continued run reach zero?"""
+    """Claim 8 (docs/model.md sec. 10, 7): does the normal force of the continued run reach zero?"""
     r = runs["long"]
     c = Claim(8, "7", "Loss of contact at small inclination",
               "The vibrations support the conjecture of Kessler & O'Reilly that the disk loses contact with the "
@@ -571,7 +571,7 @@ def contact_is_lost_at_small_angles(runs: dict[str, Any], a: Analysis) -> Claim:
 
 @register
 def friction_lets_it_slip_and_lift_off(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 9 (beyond the paper; MODEL.md sec. 10, 3 and 7 with a real contact): the paper's case
+    """Claim 9 (beyond the paper; docs/model.md sec. 10, 3 and 7 with a real contact): the paper's case
     with unilateral contact and Coulomb friction (docs/contact.md), mu = 0.2, 0.4, 0.8: when does it
     slip, how long does it slide, does it lose contact before theta = 0.5 deg?"""
     from eulerdisk.analysis.report.cases import FRICTION_MUS, FRICTION_THETA_MIN_DEG
