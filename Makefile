@@ -5,7 +5,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv run test lint bench bench-peers peers regen reproduce clean browser-deps mutants
+.PHONY: venv run test lint bench bench-peers peers regen reproduce clean browser-deps mutants docs-tools docs
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -41,6 +41,20 @@ peers: $(PEERS_STAMP)
 bench-peers: peers
 	$(PY) benchmarks/bench_peers.py
 
+# The documentation site -> docs/_build/html (index.html): docs/*.md, the README, the API reference from
+# the docstrings, and the gallery (examples/gallery/plot_*.py, run during the build). Its tools (Sphinx,
+# numpydoc, myst-parser, sphinx-gallery, pydata-sphinx-theme) are pinned in requirements-docs.lock, on top
+# of the package's own pins. Warnings are errors.
+DOCS_STAMP := $(VENV)/.docs-stamp
+$(DOCS_STAMP): $(STAMP) requirements-docs.lock
+	$(PY) -m pip install --quiet -r requirements-docs.lock
+	touch $(DOCS_STAMP)
+
+docs-tools: $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	MPLBACKEND=Agg $(VENV)/bin/sphinx-build -W --keep-going -b html docs docs/_build/html
+
 regen: venv
 	$(PY) -m eulerdisk.codegen
 
@@ -61,4 +75,4 @@ browser-deps:
 	else echo "chromium and chromedriver already installed"; fi
 
 clean:
-	rm -rf out .pytest_cache
+	rm -rf out .pytest_cache docs/_build docs/auto_examples docs/gen_modules docs/api/generated docs/sg_execution_times.rst

@@ -202,7 +202,8 @@ def two_frequencies_in_w1(runs: dict[str, Any], a: Analysis) -> Claim:
 
 @register
 def forced_frequency_tracks_contact_point(runs: dict[str, Any], a: Analysis) -> Claim:
-    """Claim 3 (docs/model.md sec. 10, 2): the forced frequency against |psi'|/2 pi and the other candidate rates."""
+    """Claim 3 (docs/model.md sec. 10, 2): the forced frequency against ``|psi'|/2 pi`` and the other candidate
+    rates."""
     from scipy.stats import spearmanr
 
     from eulerdisk.analysis import spectral as sp
