@@ -14,6 +14,7 @@ package says so with a ``ThinPlateWarning``.)
 
 import matplotlib.pyplot as plt
 import numpy as np
+from scipy.optimize import curve_fit
 
 import eulerdisk
 
@@ -23,18 +24,22 @@ s = result.summary
 print(s["status"], f"at {s['t_final_s']:.3f} s, theta {s['theta_final_deg']:.3g} deg")
 
 # %%
-# The singular time ``t0`` lies after the run's end (the run stops at 0.01 deg, not 0). For
-# ``p = 2``, ``sqrt(theta)`` falls linearly to zero at ``t0``: a straight-line fit over the last
-# degree estimates ``t0``, and a log-log fit of ``theta`` against ``t0 - t`` then measures ``p``.
+# The singular time ``t0`` lies after the run's end (the run stops at 0.01 deg, not at 0). A
+# least-squares fit of ``log theta = a + p log(t0 - t)`` over the last degree gives ``t0`` and
+# ``p`` together.
 
 ds = result.dataset
 t = ds["t"].values
 theta = ds["theta"].values
 late = np.degrees(theta) < 1.0
-slope, intercept = np.polyfit(t[late], np.sqrt(theta[late]), 1)
-t0 = -intercept / slope
-p = np.polyfit(np.log(t0 - t[late]), np.log(theta[late]), 1)[0]
-print(f"t0 = {t0:.4f} s, fitted exponent p = {p:.3f}")
+
+
+def law(t, a, p, t0):
+    return a + p * np.log(np.maximum(t0 - t, 1e-300))
+
+
+(a, p, t0), _ = curve_fit(law, t[late], np.log(theta[late]), p0=[0.0, 1.0, t[-1] + 0.1], maxfev=20000)
+print(f"t0 = {t0:.4f} s ({t0 - t[-1]:.3f} s after the run's end), fitted exponent p = {p:.3f}")
 
 fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8, 3.6), layout="constrained")
 ax1.plot(t, np.degrees(theta))
