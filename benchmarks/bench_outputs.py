@@ -1,0 +1,238 @@
+"""What a user waits for beyond the integration: the whole ``eulerdisk run`` process, broken down.
+
+For ``pseudosteady`` (16 s) and ``toy`` (to theta = 0.01 deg, its preset's end), in one run on
+one machine:
+
+1. **The whole process**, ``eulerdisk run <preset> --out <tmp> --quiet --force`` as a fresh
+   subprocess with the kernels cached (best of ``--repeats``), against the run's own integration
+   time (``wall_s`` of its summary), broken down by the command's ``--timings`` into: the
+   interpreter and the CLI's imports (the process's wall time less the command's own), setup
+   (config, the disk-space check), simulate less the integration (loading the cached kernels,
+   the outputs evaluated from the samples, the Dataset), the summary files, NetCDF, figures.
+   Targets (issue 10): ``toy`` at most 1.5 x its integration + 2 s; ``pseudosteady`` at most its
+   integration + 1.5 s.
+2. **result.nc** as written (compressed, lossless) against the same data uncompressed (what
+   ``result.nc`` was before). Target: the toy's at most a third of 44 MB, lossless. Also
+   ``run.output_precision = "float32"``, and the floor a lossless coder of these float64
+   samples could reach (a second-difference predictor on the bit patterns, then byte-shuffled
+   zlib 9: what the data's own noise leaves; not a format any NetCDF reader decodes).
+3. **The same outputs written the naive way** (the baseline, side by side in this process):
+   ``Dataset.to_netcdf`` uncompressed, and the 8 figures drawn with pyplot, ``tight_layout``,
+   mathtext labels and every sample, as before issue 10.
+4. **The one-time compilation** after a fresh install: ``eulerdisk run pseudosteady`` with an
+   empty ``NUMBA_CACHE_DIR`` (``--no-compile`` skips it: about a minute).
+
+    PYTHONPATH=src .venv/bin/python benchmarks/bench_outputs.py [--repeats 3] [--no-compile]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+PRESETS = ("pseudosteady", "toy")
+TOY_MB_BEFORE = 44.0  # the toy's result.nc when issue 10 was filed (uncompressed, 196 000 samples)
+
+
+def run_process(preset: str, out: Path, env: dict | None = None, extra=()) -> dict:
+    """One fresh ``eulerdisk run`` process: its wall time, its stage timings and its summary."""
+    tj = out.parent / f"{out.name}.timings.json"
+    cmd = [sys.executable, "-m", "eulerdisk", "run", preset, "--out", str(out), "--quiet", "--force",
+           "--timings-json", str(tj), *extra]
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr}")
+    stages = json.loads(tj.read_text())
+    summary = json.loads((out / "summary.json").read_text())
+    return {"wall": wall, "stages": stages, "summary": summary, "stderr": p.stderr,
+            "nc_bytes": (out / "result.nc").stat().st_size}
+
+
+def breakdown(r: dict) -> dict[str, float]:
+    st = r["stages"]
+    integ = st["integration"]
+    return {
+        "process": r["wall"],
+        "interpreter + imports": r["wall"] - st["command"],
+        "setup": st.get("setup", 0.0),
+        "integration": integ,
+        "simulate - integration": st.get("simulate", 0.0) - integ,
+        "summary files": st.get("summary", 0.0),
+        "netcdf": st.get("netcdf", 0.0),
+        "figures": st.get("figures", 0.0),
+    }
+
+
+def lossless_floor(ds) -> float:
+    """Bytes a lossless coder of the float64 time series could reach: a second-difference
+    predictor on the 64-bit patterns (exact integer arithmetic, invertible), byte shuffle, zlib 9."""
+    total = 0
+    for v in ds.variables.values():
+        a = np.ascontiguousarray(v.values)
+        if a.dtype != np.float64 or a.ndim != 1 or a.size < 3:
+            total += a.nbytes
+            continue
+        i = a.view(np.int64)
+        d = np.diff(np.diff(i, prepend=np.int64(0)), prepend=np.int64(0))
+        total += len(zlib.compress(d.view(np.uint8).reshape(-1, 8).T.copy().tobytes(), 9))
+    return total
+
+
+def naive_figures(result, folder: Path) -> float:
+    """The 8 figures as ``eulerdisk run`` drew them before issue 10: pyplot, tight_layout, mathtext
+    labels, every sample. Returns the wall time."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    ds, cfg = result.dataset, result.config
+    t0 = time.perf_counter()
+    k, R = cfg.k_per_s, cfg.disk.radius
+    sf = cfg.disk.youngs_modulus * R * cfg.disk.thickness
+    t = ds["t"].values
+    kt = k * t
+    series = [("w1_over_R", kt, ds["w1"].values / R, r"$w_1/R$"), ("psi_dot_over_k", kt, ds["psi_dot"].values / k,
+              r"$\dot\psi/k$"), ("friction_force", kt, ds["friction_force"].values / sf, r"$|F_t|/(E R c)$"),
+              ("normal_force", kt, ds["normal_force"].values / sf, r"$N/(E R c)$"),
+              ("contact_path", ds["contact_x"].values, ds["contact_y"].values, "y (m)"),
+              ("theta", t, np.degrees(ds["theta"].values), r"$\theta$ (deg)"),
+              ("friction_ratio", t, ds["friction_ratio"].values, r"$|F_t|/N$")]
+    for name, x, y, label in series:
+        fig, ax = plt.subplots(figsize=(7.0, 4.2), dpi=110)
+        ax.plot(x, y, lw=0.6)
+        ax.set_ylabel(label)
+        ax.set_xlabel(r"$k t$   ($k=\sqrt{\nu E/(\rho c R)}$)")
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(folder / f"{name}.png")
+        plt.close(fig)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.0, 5.6), dpi=110, sharex=True)
+    e, d = ds["energy"].values, ds["dissipated"].values
+    a1.plot(t, e)
+    a1.plot(t, d)
+    a1.plot(t, e + d, "k--")
+    a2.plot(t, (e + d - e[0]) / abs(e[0]))
+    fig.tight_layout()
+    fig.savefig(folder / "energy.png")
+    plt.close(fig)
+    return time.perf_counter() - t0
+
+
+def in_process(preset: str, tmp: Path) -> dict:
+    """Sizes and the naive writers, on the preset's result computed in this process."""
+    import eulerdisk
+    from eulerdisk.analysis.plots import write_figures
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r = eulerdisk.simulate(eulerdisk.load_preset(preset))
+    out: dict = {"samples": r.dataset.sizes["t"]}
+    plain = tmp / f"{preset}.plain.nc"
+    t0 = time.perf_counter()
+    r.dataset.to_netcdf(plain, engine="netcdf4")
+    out["naive_netcdf_s"] = time.perf_counter() - t0
+    out["plain_bytes"] = plain.stat().st_size
+    t0 = time.perf_counter()
+    r.to_netcdf(tmp / f"{preset}.nc")
+    out["netcdf_s"] = time.perf_counter() - t0
+    out["compressed_bytes"] = (tmp / f"{preset}.nc").stat().st_size
+    r.to_netcdf(tmp / f"{preset}.f32.nc", precision="float32")
+    out["float32_bytes"] = (tmp / f"{preset}.f32.nc").stat().st_size
+    out["floor_bytes"] = lossless_floor(r.dataset)
+    back = eulerdisk.Result.from_netcdf(tmp / f"{preset}.nc").dataset
+    out["lossless"] = all(np.array_equal(back[v].values, r.dataset[v].values, equal_nan=True)
+                          for v in r.dataset.variables)
+    write_figures(r, tmp / "warm")  # matplotlib imported and warm for both writers
+    naive_figures(r, tmp / "warm_naive")
+    t0 = time.perf_counter()
+    write_figures(r, tmp / f"{preset}_figs")
+    out["figures_s"] = time.perf_counter() - t0
+    out["naive_figures_s"] = naive_figures(r, tmp / f"{preset}_naive_figs")
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--no-compile", action="store_true", help="skip the fresh-cache compilation run")
+    args = ap.parse_args(argv)
+    print(f"# bench_outputs: {platform.node()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+          f"load average {os.getloadavg()[0]:.2f} at start, {time.strftime('%Y-%m-%d %H:%M')}\n")
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        run_process("pseudosteady", tmp / "warmup", extra=["--set", "run.t_end=0.01"])  # the kernels cached
+        rows = {}
+        for preset in PRESETS:
+            best = None
+            for i in range(args.repeats):
+                r = run_process(preset, tmp / f"{preset}_{i}")
+                if best is None or r["wall"] < best["wall"]:
+                    best = r
+                if preset == "toy" and r["wall"] > 60:
+                    break  # one toy run is a minute: not repeated further
+            rows[preset] = best
+        print("## The whole `eulerdisk run` process (kernels cached; best of "
+              f"{args.repeats}; seconds)\n")
+        names = list(breakdown(rows[PRESETS[0]]))
+        print("| stage | " + " | ".join(PRESETS) + " |")
+        print("|---|" + "---:|" * len(PRESETS))
+        for n in names:
+            print(f"| {n} | " + " | ".join(f"{breakdown(rows[p])[n]:.3f}" for p in PRESETS) + " |")
+        print()
+        for p in PRESETS:
+            b = breakdown(rows[p])
+            integ, proc = b["integration"], b["process"]
+            target = integ + 1.5 if p == "pseudosteady" else 1.5 * integ + 2.0
+            rule = "integration + 1.5 s" if p == "pseudosteady" else "1.5 x integration + 2 s"
+            verdict = "met" if proc <= target else "NOT met"
+            print(f"- {p}: process {proc:.2f} s against integration {integ:.2f} s: overhead {proc - integ:.2f} s, "
+                  f"ratio {proc / integ:.2f}; target {rule} = {target:.2f} s: {verdict}")
+        print("\n## result.nc and figures, in this process (the same result written both ways)\n")
+        print("| preset | samples | uncompressed (naive) MB | compressed MB | ratio | lossless | float32 MB | "
+              "lossless floor MB | naive NetCDF s | NetCDF s | naive figures s | figures s | figures ratio |")
+        print("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
+        sizes = {}
+        for p in PRESETS:
+            o = in_process(p, tmp)
+            sizes[p] = o
+            print(f"| {p} | {o['samples']} | {o['plain_bytes'] / 1e6:.2f} | {o['compressed_bytes'] / 1e6:.2f} | "
+                  f"{o['compressed_bytes'] / o['plain_bytes']:.3f} | {o['lossless']} | "
+                  f"{o['float32_bytes'] / 1e6:.2f} | "
+                  f"{o['floor_bytes'] / 1e6:.2f} | {o['naive_netcdf_s']:.3f} | {o['netcdf_s']:.3f} | "
+                  f"{o['naive_figures_s']:.3f} | {o['figures_s']:.3f} | "
+                  f"{o['naive_figures_s'] / o['figures_s']:.2f}x |")
+        toy = sizes["toy"]
+        met = "met" if toy["compressed_bytes"] <= TOY_MB_BEFORE / 3 * 1e6 else "NOT met"
+        print(f"\n- toy result.nc: {toy['compressed_bytes'] / 1e6:.2f} MB lossless, target {TOY_MB_BEFORE / 3:.2f} MB "
+              f"(a third of {TOY_MB_BEFORE:g} MB): {met}; "
+              f"the lossless floor of its float64 samples is {toy['floor_bytes'] / 1e6:.2f} MB; float32 "
+              f"{toy['float32_bytes'] / 1e6:.2f} MB")
+        if not args.no_compile:
+            env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp / "fresh_cache"))
+            r = run_process("pseudosteady", tmp / "fresh", env=env)
+            warm = rows["pseudosteady"]["wall"]
+            print("\n## After a fresh install (empty numba cache)\n")
+            print(f"- `eulerdisk run pseudosteady`: {r['wall']:.1f} s "
+                  f"with the one-time compilation, {warm:.2f} s with the kernels cached: compilation "
+                  f"{r['wall'] - warm:.1f} s")
+    print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
