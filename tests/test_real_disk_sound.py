@@ -1,4 +1,4 @@
-"""The real disks' sound in real time (no scaling): the whirr's pitch is the simulated one."""
+"""The real disks' sound in real time (speed 1, pitch 1: no scaling): the whirr's pitch is the simulated one."""
 
 import io
 import warnings
@@ -38,7 +38,7 @@ def test_real_time_wav_has_the_simulated_pitch(quarter):
     heard = []
     for a in (4.0, 10.0, t_end - 1.5):
         b = a + 0.4
-        snd = make_sound(quarter, "normal_force", speed=1.0, level=0.0, t_start=a, t_end=b)
+        snd = make_sound(quarter, "normal_force", speed=1.0, pitch=1.0, level=0.0, t_start=a, t_end=b)
         rate, data = wavfile.read(io.BytesIO(wav_bytes(snd)))
         assert rate == 44_100 and data.dtype == np.int16
         assert abs(data.size / rate - 0.4) < 1e-3  # real time: 0.4 s of motion is 0.4 s of sound

@@ -1,4 +1,5 @@
-"""`eulerdisk sound`: the WAV is 16-bit 44.1 kHz and its frequencies are the simulated ones x the speed."""
+"""`eulerdisk sound`: the WAV is 16-bit 44.1 kHz, lasts the simulated span / speed, and its frequencies are
+the simulated ones x the pitch, whatever the speed (a tape when pitch = speed, librosa's phase vocoder else)."""
 
 from __future__ import annotations
 
@@ -52,14 +53,16 @@ def _band(x: np.ndarray, rate: float, lo: float, hi: float) -> np.ndarray:
 
 
 @pytest.mark.parametrize(("speed", "level"), [(20.0, None), (8.0, 0.0)])
-def test_wav_frequencies_are_the_simulated_ones_times_the_speed(result_nc, tmp_path, capsys, speed, level):
-    """Default settings (speed 20, levelling 0.5) and physical amplitudes at another speed."""
+def test_tape_frequencies_are_the_simulated_ones_times_the_speed(result_nc, tmp_path, capsys, speed, level):
+    """--pitch tape (pitch = speed, the old scaling): default levelling 0.5, and physical amplitudes at
+    another speed; every period of the forced vibration is where it should be."""
     nc, r = result_nc
     out = tmp_path / "disk.wav"
     extra = [] if level is None else ["--level", str(level)]
-    assert cli.main(["sound", str(nc), "--out", str(out), "--speed", str(speed), *extra]) == 0
+    assert cli.main(["sound", str(nc), "--out", str(out), "--speed", str(speed), "--pitch", "tape", *extra]) == 0
     printed = capsys.readouterr().out
-    assert f"{speed:g}x faster" in printed and f"every frequency x {speed:g}" in printed
+    assert f"speed {speed:g}: " in printed and f"every frequency x {speed:g}" in printed
+    assert "played as a tape" in printed
     rate, y = wavfile.read(out)
     assert rate == 44100 and y.dtype == np.int16 and y.ndim == 1
     assert abs(y.size - (T_END / speed) * rate) <= 2
@@ -95,7 +98,9 @@ def test_wav_frequencies_are_the_simulated_ones_times_the_speed(result_nc, tmp_p
 
 def test_normal_force_signal_and_default_output(result_nc, capsys):
     nc, r = result_nc
-    assert cli.main(["sound", str(nc), "--signal", "normal_force", "--level", "0"]) == 0
+    argv = ["sound", str(nc), "--signal", "normal_force", "--level", "0", "--speed", "3", "--pitch", "50"]
+    assert cli.main(argv) == 0
+    assert "pitch 50: every frequency x 50" in capsys.readouterr().out
     wav = nc.with_name("sound_normal_force.wav")
     rate, y = wavfile.read(wav)
     assert rate == 44100 and y.size > 1000
@@ -104,14 +109,15 @@ def test_normal_force_signal_and_default_output(result_nc, capsys):
     t_sim, N = sp.signal_of(r, "normal_force")
     m = t_sim >= 1.0
     f_sim = _fft_peak(N[m], 1 / (t_sim[1] - t_sim[0]), 0.8, 20)
-    m2 = np.arange(y.size) / rate >= 1.0 / 20
-    assert _fft_peak(y[m2].astype(float), rate, 16, 400) == pytest.approx(20 * f_sim, rel=0.01)
+    m2 = np.arange(y.size) / rate >= 1.0 / 3
+    assert abs(y.size - (T_END / 3) * rate) <= 1
+    assert _fft_peak(y[m2].astype(float), rate, 40, 1000) == pytest.approx(50 * f_sim, rel=0.02)
 
 
 def test_levelling_keeps_frequencies_and_compresses_loudness(result_nc):
     _, r = result_nc
-    s0 = snd.make_sound(r, level=0.0)
-    s1 = snd.make_sound(r, level=1.0)
+    s0 = snd.make_sound(r, speed=20, pitch="tape", level=0.0)
+    s1 = snd.make_sound(r, speed=20, pitch="tape", level=1.0)
     a0, a1 = s0.samples.astype(float), s1.samples.astype(float)
     n = a0.size
 
@@ -130,10 +136,19 @@ def test_sound_bad_input_exits_2_with_one_line(result_nc, tmp_path, capsys):
     for argv in (["sound", str(tmp_path / "missing.nc")],
                  ["sound", str(nc), "--out", str(tmp_path / "x.mp3")],
                  ["sound", str(nc), "--speed", "-1", "--out", str(tmp_path / "x.wav")],
+                 ["sound", str(nc), "--speed", "nan", "--out", str(tmp_path / "x.wav")],
+                 ["sound", str(nc), "--pitch", "0", "--out", str(tmp_path / "x.wav")],
+                 ["sound", str(nc), "--pitch", "-2", "--out", str(tmp_path / "x.wav")],
+                 ["sound", str(nc), "--pitch", "nan", "--out", str(tmp_path / "x.wav")],
+                 ["sound", str(nc), "--pitch", "inf", "--out", str(tmp_path / "x.wav")],
                  ["sound", str(nc), "--level", "2", "--out", str(tmp_path / "x.wav")]):
         assert cli.main(argv) == 2, argv
         err = capsys.readouterr().err
         assert err.startswith("eulerdisk: error:") and err.count("\n") == 1, err
+        for opt in ("--speed", "--pitch"):
+            if opt in argv:
+                assert opt in err and ("allowed" in err or "not a number" in err), err
+    assert not (tmp_path / "x.wav").exists()
     bad = tmp_path / "bad.nc"
     bad.write_text("not netcdf")
     assert cli.main(["sound", str(bad)]) == 2
@@ -141,3 +156,83 @@ def test_sound_bad_input_exits_2_with_one_line(result_nc, tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         cli.main(["sound", str(nc), "--signal", "theta"])
     assert e.value.code == 2
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as e:
+        cli.main(["sound", str(nc), "--pitch", "high"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--pitch" in err and "auto" in err and "tape" in err, err
+
+
+def _simulated_vibration(r):
+    """w1 minus its quasi-static part, high-passed at 0.5 Hz: what the sound plays (its stated processing)."""
+    t, w = sp.signal_of(r, "w1")
+    return t, sp.highpass(t, w - sp.quasi_static_w1(r), 0.5, order=2), 1 / (t[1] - t[0])
+
+
+@pytest.mark.parametrize(("speed", "pitch"), [(1.0, 1.0), (0.5, 1.0), (2.0, 270.0), (0.5, 60.0), (5.0, 100.0)])
+def test_loudest_tone_is_pitch_times_the_simulated_one(result_nc, speed, pitch):
+    """Physical amplitudes (level 0): in each 1.5 s of the run, the WAV's loudest tone (in the same
+    stretch of the sound, simulated times / speed) is pitch x the simulated w1's loudest tone among
+    those that fit in the sound's band, within 1.5 %; over the whole run within 5 % (the forced tone
+    is a chirp: the whole run's peak sits anywhere on its broad top); and the WAV lasts the span /
+    speed (one sample)."""
+    _, r = result_nc
+    s = snd.make_sound(r, speed=speed, pitch=pitch, level=0.0)
+    assert s.speed == speed and s.pitch == pitch
+    assert ("tape" in s.method) == (speed == pitch) and ("librosa" in s.method) == (speed != pitch)
+    t, vib, fs = _simulated_vibration(r)
+    assert abs(s.samples.size - (t[-1] - t[0]) / speed * s.rate) <= 1
+    y = s.samples.astype(float)
+    tau = np.arange(y.size) / s.rate
+    top = 0.9 * snd.BAND * s.rate / pitch  # simulated Hz below the anti-alias filter's edge
+    for a in (1.0, 2.5, 4.0):
+        b = a + 1.5
+        f_sim = _fft_peak(vib[(t >= a) & (t < b)], fs, 0.6, top)
+        f_wav = _fft_peak(y[(tau >= a / speed) & (tau < b / speed)], s.rate, 0.6 * pitch, top * pitch)
+        assert f_wav == pytest.approx(pitch * f_sim, rel=0.015), a
+    f_sim = _fft_peak(vib, fs, 0.6, top)
+    assert _fft_peak(y, s.rate, 0.6 * pitch, top * pitch) == pytest.approx(pitch * f_sim, rel=0.05)
+    assert s.info["loudest_hz"] == pytest.approx(f_sim, rel=0.01)
+
+
+def test_speed_does_not_move_the_pitch(result_nc):
+    """Pitch 200 at speeds 1 and 4: the same stretch of the run sounds at the same frequency (1 %),
+    200 x the simulated one; the sound is 4x shorter."""
+    _, r = result_nc
+    t, vib, fs = _simulated_vibration(r)
+    sounds = {speed: snd.make_sound(r, speed=speed, pitch=200.0, level=0.0) for speed in (1.0, 4.0)}
+    assert sounds[1.0].samples.size / sounds[4.0].samples.size == pytest.approx(4.0, rel=1e-4)
+    for a in (1.0, 2.5, 4.0):
+        b = a + 1.5
+        heard = {}
+        for speed, s in sounds.items():
+            tau = np.arange(s.samples.size) / s.rate
+            heard[speed] = _fft_peak(s.samples[(tau >= a / speed) & (tau < b / speed)].astype(float), s.rate, 100, 9000)
+        assert heard[4.0] == pytest.approx(heard[1.0], rel=0.01), a
+        assert heard[1.0] == pytest.approx(200 * _fft_peak(vib[(t >= a) & (t < b)], fs, 0.5, 45), rel=0.015), a
+
+
+def test_auto_pitch_rule():
+    assert snd.auto_pitch(2.6) == 270.0  # 700 / 2.6 = 269.2, two significant digits
+    assert snd.auto_pitch(0.07) == 10000.0
+    assert snd.auto_pitch(500.0) == 1.0 and snd.auto_pitch(3000.0) == 1.0  # audible already: left alone
+    assert snd.auto_pitch(10000.0) == pytest.approx(0.07)
+    assert snd.auto_pitch(0.0) == 1.0
+
+
+@pytest.mark.slow
+def test_default_sound_of_the_papers_run_is_long_and_audible(tmp_path, capsys):
+    """`eulerdisk run pseudosteady` (16 s) then `eulerdisk sound` with the defaults: >= 8 s of sound whose
+    loudest tone is in 200 Hz - 4 kHz (a laptop's speaker), and the command says so."""
+    out = tmp_path / "ps"
+    assert cli.main(["run", "pseudosteady", "--out", str(out), "--no-figures", "--quiet"]) == 0
+    capsys.readouterr()
+    assert cli.main(["sound", str(out / "result.nc")]) == 0
+    printed = capsys.readouterr().out
+    rate, y = wavfile.read(out / "sound_w1.wav")
+    assert y.size / rate >= 8.0 - 1 / rate
+    f = _fft_peak(y.astype(float), rate, 20, 20000)
+    assert 200 < f < 4000
+    assert "speed 2: 16 s simulated -> 8 s of sound" in printed and "pitch 270 (auto" in printed
+    assert "librosa" in printed and "loudest simulated tone" in printed

@@ -1,25 +1,37 @@
 """Hear the disk: a run's bending amplitude (or normal force) as a 16-bit, 44.1 kHz WAV.
 
-The paper's disk is forced at a few hertz (1.9 to 12 Hz in the 16 s pseudosteady run) and rings
-at its natural frequency near 84 Hz: the first is below hearing, the second low. The sound is
-therefore played ``speed`` times faster than the simulation, like a tape: **every frequency is
-multiplied by ``speed`` and every duration divided by it**. The default ``speed = 20`` puts the
-forced frequency at 38-240 Hz and the natural one at ~1.7 kHz, both well inside hearing, and
-plays the 16 s run in 0.8 s.
+The paper's disk is forced at a few hertz (1.9 to 9 Hz in the 16 s pseudosteady run, loudest
+near 2.6 Hz) and rings at its natural frequency near 84 Hz: the first is below hearing, the second
+low. Time and pitch are therefore scaled **independently**:
 
-Processing, in order (all stated by :meth:`Sound.describe`):
+- ``speed`` ``S``: the sound lasts the simulated span divided by ``S`` (default 2: the 16 s run
+  becomes 8 s of sound);
+- ``pitch`` ``P``: every simulated frequency ``f`` is heard at ``P * f``, whatever the speed.
+  The default ``"auto"`` puts the loudest simulated tone near 700 Hz (``P = 700 Hz / f_loudest``,
+  two significant digits), or leaves it alone (``P = 1``) if it is already audible
+  (200 Hz - 4 kHz). For the paper's run that is ``P = 270``: the forcing 1.9-9 Hz is heard at
+  0.5-2.4 kHz, the loudest tone at ~710 Hz; the 84 Hz ring (x 270 = 23 kHz) lies above the
+  sound's band and is filtered out (``--pitch 20`` hears it at 1.7 kHz). ``"tape"`` means
+  ``P = S``: played faster like a tape, every frequency multiplied by the speed, as before.
+
+How (all stated by :meth:`Sound.describe`):
 
 1. the signal minus its quasi-static part (``w1 - w1_qs``, :func:`~eulerdisk.analysis.spectral.quasi_static_w1`,
    or ``N - m g``), then a zero-phase high-pass at ``highpass_hz`` (simulated hertz) that removes
    the slow drift left;
-2. sampled at 44 100 Hz of sound time, i.e. at simulated times ``t = t0 + speed * tau``, by a cubic
-   spline, after a zero-phase low-pass below the sound's Nyquist frequency if the simulation is
-   sampled more densely than that (no aliasing);
-3. optional loudness levelling: divided by ``rms ** level`` with ``rms`` the running RMS over
+2. a zero-phase low-pass below ``0.45 * rate / P`` simulated hertz (what would land above 0.45 of
+   the sample rate is removed, no aliasing), then sampled every ``P / rate`` simulated seconds by a
+   cubic spline: played at ``rate`` this is a tape at speed ``P`` (frequencies x ``P``, duration / ``P``);
+3. if ``P != S``, time-stretched by ``P / S`` to the requested duration, frequencies kept, by the
+   phase vocoder of **librosa** (``librosa.stft``, ``librosa.phase_vocoder``, ``librosa.istft``; Hann
+   window spanning four periods of the loudest tone, hop a quarter of it). The phase vocoder keeps
+   each spectral peak's instantaneous frequency (measured from the phase advance between frames),
+   so a tone of ``f`` simulated hertz is heard at ``P * f`` within a percent or two;
+4. optional loudness levelling: divided by ``rms ** level`` with ``rms`` the running RMS over
    ``level_window_s`` seconds of sound (Hann-weighted) (``level = 0``: none, the physical amplitudes; ``1``: all
    parts equally loud; the default 0.5 halves the dynamic range in decibels, so the start-up ring is
    not much louder than the whirr). A slowly varying gain leaves the frequencies where they are;
-4. a 0.5 ms fade-in and 10 ms fade-out, then normalised to a peak of 0.89 of full scale, 16-bit PCM.
+5. a 0.5 ms fade-in and 10 ms fade-out, then normalised to a peak of 0.89 of full scale, 16-bit PCM.
 """
 
 from __future__ import annotations
@@ -33,9 +45,17 @@ import numpy as np
 from eulerdisk.config import ConfigError
 
 SAMPLE_RATE = 44_100
-DEFAULT_SPEED = 20.0
+DEFAULT_SPEED = 2.0
+DEFAULT_PITCH = "auto"
 DEFAULT_LEVEL = 0.5
 SIGNALS = ("w1", "normal_force")
+#: ``pitch = "auto"`` puts the loudest simulated tone here [Hz], unless it is already in ``AUDIBLE``
+AUTO_TARGET_HZ = 700.0
+AUDIBLE = (200.0, 4000.0)
+#: refuse to render more sound than this [s] (or to sample the simulated span more densely than that)
+MAX_SOUND_S = 600.0
+#: what lands above this fraction of the sample rate is filtered out before sampling
+BAND = 0.45
 
 
 @dataclass
@@ -49,7 +69,13 @@ class Sound:
     rate : int
         Sample rate [Hz] (44 100).
     speed : float
-        Time compression = pitch factor: a simulated frequency ``f`` sounds at ``speed * f``.
+        Time compression: the sound lasts ``(t1 - t0) / speed``.
+    pitch : float
+        Frequency factor: a simulated frequency ``f`` sounds at ``pitch * f`` (independent of ``speed``).
+    pitch_rule : str
+        How ``pitch`` was chosen: ``"given"``, ``"auto"`` or ``"tape"``.
+    method : str
+        The resynthesis used (a phase vocoder's library and settings, or none for a tape).
     signal : str
         Which variable was played.
     t0, t1 : float
@@ -57,7 +83,8 @@ class Sound:
     level : float
         Levelling exponent used.
     info : dict
-        The frequencies that matter, simulated and as heard (see :meth:`describe`).
+        The frequencies that matter, simulated and as heard (see :meth:`describe`); ``loudest_hz``
+        (simulated) and ``loudest_heard_hz`` (measured in the rendered sound) among them.
     """
 
     samples: np.ndarray
@@ -68,7 +95,14 @@ class Sound:
     t1: float
     level: float
     highpass_hz: float
+    pitch: float = 0.0
+    pitch_rule: str = "given"
+    method: str = ""
     info: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        if not self.pitch:
+            self.pitch = self.speed
 
     @property
     def duration_s(self) -> float:
@@ -76,15 +110,29 @@ class Sound:
 
     def describe(self) -> str:
         """One paragraph stating the scaling and what it does to the disk's frequencies."""
-        i = self.info
-        parts = [f"time/pitch scaling: played {self.speed:g}x faster than simulated "
-                 f"({self.t1 - self.t0:.4g} s simulated -> {self.duration_s:.4g} s of sound); "
-                 f"every frequency x {self.speed:g}"]
+        i, p = self.info, self.pitch
+        top = BAND * self.rate
+
+        def heard(f: float) -> str:
+            h = f * p
+            s = f"{h:.4g} Hz" if h < 1e4 else f"{h / 1000:.4g} kHz"
+            return s + (f": above the sound's band ({top / 1000:.3g} kHz), filtered out" if h > top else "")
+
+        rule = {"auto": f"auto: the loudest simulated tone near {AUTO_TARGET_HZ:g} Hz, or kept if already audible",
+                "tape": "tape: = speed"}.get(self.pitch_rule, "")
+        parts = [f"speed {self.speed:g}: {self.t1 - self.t0:.4g} s simulated -> {self.duration_s:.4g} s of sound",
+                 f"pitch {p:g}{f' ({rule})' if rule else ''}: every frequency x {p:g}, independent of the speed"]
+        if i.get("loudest_hz"):
+            s = f"loudest simulated tone {i['loudest_hz']:.3g} Hz -> {heard(i['loudest_hz'])}"
+            if i.get("loudest_heard_hz"):
+                s += f" (loudest in the sound, measured: {i['loudest_heard_hz']:.4g} Hz)"
+            parts.append(s)
         if i.get("forced_hz"):
             lo, hi = i["forced_hz"]
-            parts.append(f"forced {lo:.3g}-{hi:.3g} Hz -> {lo * self.speed:.4g}-{hi * self.speed:.4g} Hz")
+            parts.append(f"forced {lo:.3g}-{hi:.3g} Hz -> {lo * p:.4g}-{heard(hi)}")
         if i.get("natural_hz"):
-            parts.append(f"natural {i['natural_hz']:.4g} Hz -> {i['natural_hz'] * self.speed:.4g} Hz")
+            parts.append(f"natural {i['natural_hz']:.4g} Hz -> {heard(i['natural_hz'])}")
+        parts.append(f"resynthesis: {self.method or 'none'}")
         parts.append(f"signal {self.signal} minus its quasi-static part, high-passed at {self.highpass_hz:g} Hz "
                      f"(simulated); loudness levelling exponent {self.level:g} (0 = physical amplitudes); "
                      f"{self.rate} Hz, 16-bit mono")
@@ -147,9 +195,71 @@ def frequencies_of(result, t0: float | None = None, t1: float | None = None) -> 
     return out
 
 
-def make_sound(result, signal: str = "w1", *, speed: float = DEFAULT_SPEED, level: float = DEFAULT_LEVEL,
-               level_window_s: float = 0.1, highpass_hz: float = 0.5, t_start: float | None = None,
-               t_end: float | None = None, rate: int = SAMPLE_RATE) -> Sound:
+def loudest_frequency(x: np.ndarray, fs: float, lo: float = 0.0) -> float:
+    """The frequency [Hz] of the highest peak above ``lo`` of the Hann-windowed power spectrum of
+    ``x`` sampled at ``fs`` (4x zero-padded, parabola through the top three bins of the log power);
+    0 for a silent signal."""
+    x = np.asarray(x, dtype=float)
+    if x.size < 4 or not np.any(x):
+        return 0.0
+    nfft = 1 << int(math.ceil(math.log2(4 * x.size)))
+    p = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size), nfft)) ** 2
+    f = np.fft.rfftfreq(nfft, 1 / fs)
+    band = np.flatnonzero(f >= lo)[1:-1] if lo > 0 else np.arange(1, f.size - 1)
+    if band.size == 0:
+        return 0.0
+    k = int(band[np.argmax(p[band])])
+    if p[k] <= 0:
+        return 0.0
+    a, b, c = np.log(np.maximum(p[k - 1 : k + 2], np.finfo(float).tiny))
+    den = a - 2 * b + c
+    return float(f[k] + (0.5 * (a - c) / den if den < 0 else 0.0) * (f[1] - f[0]))
+
+
+def auto_pitch(loudest_hz: float) -> float:
+    """The ``pitch = "auto"`` factor: 1 if ``loudest_hz`` is already in :data:`AUDIBLE`, else
+    ``AUTO_TARGET_HZ / loudest_hz`` to two significant digits (1 for a silent signal)."""
+    if not (loudest_hz > 0 and math.isfinite(loudest_hz)) or AUDIBLE[0] <= loudest_hz <= AUDIBLE[1]:
+        return 1.0
+    x = AUTO_TARGET_HZ / loudest_hz
+    e = 10 ** (math.floor(math.log10(x)) - 1)
+    return float(round(x / e) * e)
+
+
+def _stretch(xw: np.ndarray, n_out: int, rate_ratio: float, period: float) -> tuple[np.ndarray, str]:
+    """Time-stretch ``xw`` to ``n_out`` samples, frequencies kept, by librosa's phase vocoder
+    (``rate_ratio = speed / pitch``, librosa's ``rate``); ``period`` is the loudest tone's
+    period [samples of xw], the Hann window spans four of them."""
+    import librosa
+
+    nfft = int(round(4 * period)) if period > 0 else 2048
+    nfft = max(16, min(nfft, xw.size))
+    nfft -= nfft % 2
+    hop = max(1, nfft // 4)
+    D = librosa.stft(xw, n_fft=nfft, hop_length=hop, window="hann", center=True)
+    D = librosa.phase_vocoder(D, rate=rate_ratio, hop_length=hop)
+    y = librosa.istft(D, hop_length=hop, n_fft=nfft, window="hann", center=True, length=n_out)
+    stretch = 1 / rate_ratio
+    how = (f"librosa {librosa.__version__} phase vocoder: time-stretched x{stretch:.4g} "
+           f"(STFT Hann window {nfft} samples = {nfft / period if period > 0 else float('nan'):.2g} periods "
+           f"of the loudest tone, hop {hop})")
+    return np.asarray(y, dtype=float), how
+
+
+def _factor(name: str, v) -> float:
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        raise ConfigError(name, f"{v!r} is not a number") from None
+    if not (v > 0 and math.isfinite(v)):
+        raise ConfigError(name, f"{v!r} is out of range; allowed: a finite number > 0"
+                                + (' (or "auto", "tape")' if name == "--pitch" else ""))
+    return v
+
+
+def make_sound(result, signal: str = "w1", *, speed: float = DEFAULT_SPEED, pitch: float | str = DEFAULT_PITCH,
+               level: float = DEFAULT_LEVEL, level_window_s: float = 0.1, highpass_hz: float = 0.5,
+               t_start: float | None = None, t_end: float | None = None, rate: int = SAMPLE_RATE) -> Sound:
     """Render a run as sound (see the module docstring for every step).
 
     Parameters
@@ -157,7 +267,10 @@ def make_sound(result, signal: str = "w1", *, speed: float = DEFAULT_SPEED, leve
     result : Result
     signal : {"w1", "normal_force"}
     speed : float
-        Time compression and pitch factor (> 0).
+        Time compression (> 0): the sound lasts the simulated span / ``speed``.
+    pitch : float or {"auto", "tape"}
+        Frequency factor (> 0), independent of ``speed``; ``"auto"``: the loudest simulated tone
+        near 700 Hz (see :func:`auto_pitch`); ``"tape"``: equal to ``speed``.
     level : float
         Loudness levelling exponent in ``[0, 1]``.
     level_window_s : float
@@ -177,8 +290,13 @@ def make_sound(result, signal: str = "w1", *, speed: float = DEFAULT_SPEED, leve
 
     from eulerdisk.analysis import spectral as sp
 
-    if not (speed > 0 and math.isfinite(speed)):
-        raise ConfigError("--speed", f"{speed!r} is out of range; allowed: > 0")
+    speed = _factor("--speed", speed)
+    rule = pitch if isinstance(pitch, str) else "given"
+    if rule not in ("auto", "tape", "given"):
+        pitch = _factor("--pitch", pitch)  # a number as text
+        rule = "given"
+    elif rule == "given":
+        pitch = _factor("--pitch", pitch)
     if not 0 <= level <= 1:
         raise ConfigError("--level", f"{level!r} is out of range; allowed: in [0, 1]")
     t, x = _signal(result, signal)
@@ -193,12 +311,33 @@ def make_sound(result, signal: str = "w1", *, speed: float = DEFAULT_SPEED, leve
     t, x, fs = sp._uniform(t, x)
     if highpass_hz > 0 and highpass_hz < 0.5 * fs:
         x = sp.highpass(t, x, highpass_hz, order=2)
-    nyq_sim = 0.45 * rate / speed  # simulated Hz that land at 0.45 * rate
+    loudest = loudest_frequency(x, fs, lo=highpass_hz)
+    if rule == "auto":
+        pitch = auto_pitch(loudest)
+    elif rule == "tape":
+        pitch = speed
+    span = t[-1] - t[0]
+    n_out = int(math.floor(span / speed * rate)) + 1
+    if n_out > MAX_SOUND_S * rate:
+        raise ConfigError("--speed", f"{speed:g} would make {span / speed:.4g} s of sound (limit {MAX_SOUND_S:g} s); "
+                                     f"allowed: >= {span / MAX_SOUND_S:.3g} for this span")
+    n_w = int(math.floor(span / pitch * rate)) + 1
+    if n_w > MAX_SOUND_S * rate:
+        raise ConfigError("--pitch", f"{pitch:g} is too low for this span (the signal would be sampled "
+                                     f"{n_w} times); allowed: >= {span / MAX_SOUND_S:.3g}")
+    if n_w < 16:
+        raise ConfigError("--pitch", f"{pitch:g} is too high for this span ({n_w} samples of the simulated signal); "
+                                     f"allowed: <= {span * rate / 16:.3g}")
+    nyq_sim = BAND * rate / pitch  # simulated Hz that land at 0.45 * rate
     if nyq_sim < 0.5 * fs:
         x = sp.lowpass(t, x, nyq_sim, order=8)
-    n = int(math.floor((t[-1] - t[0]) / speed * rate)) + 1
-    tau = np.arange(n) / rate
-    y = CubicSpline(t, x)(t[0] + speed * tau)
+    # a tape at speed `pitch`: frequencies x pitch, duration / pitch
+    y = CubicSpline(t, x)(t[0] + np.arange(n_w) * (pitch / rate))
+    if n_w == n_out and pitch == speed:
+        method = "none: played as a tape (pitch = speed)"
+    else:  # then stretched by pitch / speed to the duration asked, frequencies kept
+        period = rate / (pitch * loudest) if loudest > 0 else 0.0
+        y, method = _stretch(y, n_out, speed / pitch, period)
     if level > 0:
         rms = _running_rms(y, int(round(level_window_s * rate)))
         floor = 1e-3 * float(np.max(rms)) if rms.size else 0.0
@@ -212,8 +351,13 @@ def make_sound(result, signal: str = "w1", *, speed: float = DEFAULT_SPEED, leve
     if peak > 0:
         y = y * (0.89 / peak)
     samples = np.round(y * 32767).astype(np.int16)
-    return Sound(samples=samples, rate=rate, speed=float(speed), signal=signal, t0=float(a), t1=float(b),
-                 level=float(level), highpass_hz=float(highpass_hz), info=frequencies_of(result, a, b))
+    info = frequencies_of(result, a, b)
+    if loudest > 0:
+        info["loudest_hz"] = loudest
+        info["loudest_heard_hz"] = loudest_frequency(samples.astype(float), rate, lo=min(20.0, highpass_hz * pitch))
+    return Sound(samples=samples, rate=rate, speed=float(speed), pitch=float(pitch), pitch_rule=rule,
+                 method=method, signal=signal, t0=float(a), t1=float(b), level=float(level),
+                 highpass_hz=float(highpass_hz), info=info)
 
 
 def wav_bytes(sound: Sound) -> bytes:
@@ -260,11 +404,11 @@ def spectrogram_png(sound: Sound, path: str | Path, title: str | None = None) ->
     ax.set_ylim(fmin, min(sound.rate / 2, 20000))
     ax.set_xlabel("time in the sound (s)")
     ax.set_ylabel("frequency heard (Hz)")
-    sec = ax.secondary_yaxis("right", functions=(lambda f: f / sound.speed, lambda f: f * sound.speed))
+    sec = ax.secondary_yaxis("right", functions=(lambda f: f / sound.pitch, lambda f: f * sound.pitch))
     sec.set_ylabel("simulated frequency (Hz)")
     top = ax.secondary_xaxis("top", functions=(lambda s: sound.t0 + s * sound.speed,
                                                 lambda t: (t - sound.t0) / sound.speed))
     top.set_xlabel("simulated time (s)")
-    ax.set_title(title or f"Sound of {sound.signal}, {sound.speed:g}x speed", fontsize=10)
+    ax.set_title(title or f"Sound of {sound.signal}, {sound.speed:g}x speed, pitch x {sound.pitch:g}", fontsize=10)
     _save(fig, Path(path))
     return Path(path)

@@ -49,6 +49,16 @@ def _float(name: str):
     return conv
 
 
+def _pitch(s: str):
+    """``--pitch``: ``auto``, ``tape`` or a number (its range is checked by make_sound: one line)."""
+    if s.strip().lower() in ("auto", "tape"):
+        return s.strip().lower()
+    try:
+        return float(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--pitch: {s!r} is not a number, auto or tape") from None
+
+
 def run_sound(args) -> int:
     from eulerdisk.analysis import sound as snd
 
@@ -56,7 +66,8 @@ def run_sound(args) -> int:
     out = Path(args.out) if args.out else path.with_name(f"sound_{args.signal}.wav")
     if out.suffix.lower() != ".wav":
         raise ConfigError("--out", f"{str(out)!r} must end in .wav")
-    s = snd.make_sound(result, args.signal, speed=args.speed, level=args.level, t_start=args.start, t_end=args.end)
+    s = snd.make_sound(result, args.signal, speed=args.speed, pitch=args.pitch, level=args.level,
+                        t_start=args.start, t_end=args.end)
     png = out.with_name(out.stem + "_spectrogram.png")
     with writing(out):
         snd.write_wav(s, out)
@@ -96,12 +107,23 @@ def register(sub) -> None:
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     r.set_defaults(func=run_reproduce)
 
-    s = sub.add_parser("sound", help="a run as a 16-bit 44.1 kHz WAV (time/pitch scaled) and its spectrogram")
+    s = sub.add_parser("sound", help="a run as a 16-bit 44.1 kHz WAV (time and pitch scaled) and its spectrogram",
+                       description="Play a run as sound. Time and pitch are scaled independently: the sound lasts "
+                                   "the simulated span / SPEED and every simulated frequency is heard x PITCH. "
+                                   "Defaults: speed 2, pitch auto (the loudest simulated tone near 700 Hz): the "
+                                   "paper's 16 s pseudosteady run gives 8 s of sound, its 1.9-9 Hz forcing heard "
+                                   "at 0.5-2.4 kHz (pitch 270). When pitch and speed differ, librosa's phase "
+                                   "vocoder stretches the time, keeping the frequencies. What was done is printed.")
     s.add_argument("result", metavar="RESULT.nc", help="a result.nc (or the folder holding it)")
     s.add_argument("--signal", choices=("w1", "normal_force"), default="w1", help="what to play (default w1)")
     s.add_argument("--out", metavar="FILE.wav", help="output (default sound_<signal>.wav beside RESULT.nc)")
-    s.add_argument("--speed", type=_float("--speed"), default=20.0,
-                   help="play this many times faster: every frequency x SPEED, every duration / SPEED (default 20)")
+    s.add_argument("--speed", type=_float("--speed"), default=2.0,
+                   help="time compression (> 0): the sound lasts the simulated span / SPEED; frequencies are not "
+                        "changed by it (default 2)")
+    s.add_argument("--pitch", type=_pitch, default="auto", metavar="PITCH|auto|tape",
+                   help="every simulated frequency is heard x PITCH (> 0), whatever the speed; auto: the loudest "
+                        "simulated tone near 700 Hz, or 1 if it is already in 200 Hz-4 kHz; tape: = SPEED (played "
+                        "faster like a tape) (default auto)")
     s.add_argument("--level", type=_float("--level"), default=0.5,
                    help="loudness levelling exponent in [0, 1]; 0 keeps the physical amplitudes (default 0.5)")
     s.add_argument("--start", type=_float("--start"), help="simulated start time [s]")
