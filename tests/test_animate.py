@@ -1,4 +1,4 @@
-"""`eulerdisk animate`: a headless 3-D GIF of the rolling disk; MP4 only with an encoder."""
+"""`eulerdisk animate`: a headless 3-D GIF of the rolling disk, or an MP4 by the ffmpeg that imageio-ffmpeg ships."""
 
 from __future__ import annotations
 
@@ -56,13 +56,36 @@ def test_rotation_matrix_and_auto_exaggeration(result_nc):
     assert ex == float(f"{ex:.1g}")
 
 
-def test_mp4_needs_an_encoder(result_nc, tmp_path, capsys, monkeypatch):
+def test_mp4_is_written_and_decodes_to_every_frame(result_nc, tmp_path, capsys):
+    """No system ffmpeg needed: the MP4 is H.264, non-empty, and reads back (imageio-ffmpeg) with
+    the frame count, size and frame rate stated; the frames show the disk moving and the red
+    contact point; nothing but the MP4 is left in the folder (written atomically)."""
+    import imageio_ffmpeg
+
     nc, _ = result_nc
     out = tmp_path / "disk.mp4"
-    if an.mp4_available():
-        assert cli.main(["animate", str(nc), "--out", str(out), "--fps", "4", "--quiet"]) == 0
-        assert out.stat().st_size > 1000
-        monkeypatch.setattr(an, "mp4_available", lambda: False)
+    assert an.mp4_available()
+    assert cli.main(["animate", str(nc), "--out", str(out), "--fps", "6", "--exaggerate", "500", "--quiet"]) == 0
+    assert "7 frames at 6 fps" in capsys.readouterr().out
+    assert out.stat().st_size > 1000
+    assert [p.name for p in tmp_path.iterdir()] == ["disk.mp4"]
+    gen = imageio_ffmpeg.read_frames(str(out))
+    meta = next(gen)
+    w, h = meta["size"]
+    frames = [np.frombuffer(f, dtype=np.uint8).reshape(h, w, 3).astype(float) for f in gen]
+    assert len(frames) == 7
+    assert meta["fps"] == pytest.approx(6.0) and meta["codec"].startswith("h264")
+    assert w % 16 == 0 and h % 16 == 0 and w > 300 and h > 200
+    for a, b in zip(frames, frames[1:]):
+        assert np.mean(np.abs(a - b)) > 0.05
+    for f in frames:  # H.264 blurs colours a little: a reddish blob of the contact point
+        red = (f[..., 0] > 170) & (f[..., 1] < 90) & (f[..., 2] < 90)
+        assert red.sum() >= 5
+
+
+def test_mp4_without_an_encoder_exits_2(result_nc, tmp_path, capsys, monkeypatch):
+    nc, _ = result_nc
+    monkeypatch.setattr(an, "mp4_available", lambda: False)
     assert cli.main(["animate", str(nc), "--out", str(tmp_path / "x.mp4"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "ffmpeg" in err and ".gif" in err

@@ -6,8 +6,10 @@ its vibration are visible (the real ``|w1|`` is ~1e-4 m on a 0.5 m disk). The ta
 ``z = 0``; the contact point P is drawn in red with the path it has traced, a radius painted on
 the disk shows the spin, and the simulated time, inclination and exaggeration are printed.
 
-GIF is written with Pillow (always available with matplotlib); MP4 needs an ``ffmpeg`` on the
-``PATH`` (a :class:`~eulerdisk.ConfigError` says so otherwise).
+GIF is written with Pillow (always available with matplotlib); MP4 (H.264, yuv420p) with the ffmpeg
+executable that the ``imageio-ffmpeg`` wheel ships (no system ffmpeg needed; ``IMAGEIO_FFMPEG_EXE``
+chooses another), each frame piped to it as raw RGB. Both are written to a temporary file beside the
+target and renamed over it when complete.
 """
 
 from __future__ import annotations
@@ -67,11 +69,20 @@ def auto_exaggeration(result, fraction: float = 0.12) -> float:
     return float(max(1.0, round(x / e) * e))
 
 
-def mp4_available() -> bool:
-    """True if matplotlib finds an ffmpeg to encode MP4."""
-    from matplotlib.animation import FFMpegWriter
+def ffmpeg_exe() -> str | None:
+    """The ffmpeg that encodes MP4: imageio-ffmpeg's own binary (or ``IMAGEIO_FFMPEG_EXE``); None if
+    there is none."""
+    try:
+        import imageio_ffmpeg
 
-    return bool(FFMpegWriter.isAvailable())
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except (ImportError, RuntimeError):
+        return None
+
+
+def mp4_available() -> bool:
+    """True if an ffmpeg to encode MP4 is found (see :func:`ffmpeg_exe`)."""
+    return ffmpeg_exe() is not None
 
 
 def _rotation(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray) -> np.ndarray:
@@ -118,6 +129,32 @@ def _write_gif(fig, draw, n: int, fps: float, path: str) -> None:
                    loop=0, optimize=False)
 
 
+def _write_mp4(fig, draw, n: int, fps: float, path: str) -> None:
+    """Render ``n`` frames and pipe them to ffmpeg (imageio-ffmpeg) as H.264 in yuv420p; frames are
+    padded with white to a multiple of 16 pixels (what the encoder wants) rather than rescaled."""
+    import imageio_ffmpeg
+
+    def grab(i: int) -> np.ndarray:
+        draw(i)
+        fig.canvas.draw()
+        return np.asarray(fig.canvas.buffer_rgba())[..., :3]
+
+    first = grab(0)
+    h, w = first.shape[:2]
+    H, W = -(-h // 16) * 16, -(-w // 16) * 16
+    frame = np.full((H, W, 3), 255, dtype=np.uint8)
+    writer = imageio_ffmpeg.write_frames(path, (W, H), fps=fps, codec="libx264", pix_fmt_in="rgb24",
+                                         pix_fmt_out="yuv420p", macro_block_size=16, quality=None,
+                                         output_params=["-crf", "20", "-movflags", "+faststart"])
+    writer.send(None)  # start ffmpeg
+    try:
+        for i in range(n):
+            frame[:h, :w] = first if i == 0 else grab(i)
+            writer.send(np.ascontiguousarray(frame))
+    finally:
+        writer.close()
+
+
 def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: float = 15.0, speed: float = 1.0,
             t_start: float | None = None, t_end: float | None = None, max_frames: int = 900, dpi: int = 80,
             size: tuple[float, float] = (5.6, 4.4), progress=None) -> AnimationInfo:
@@ -127,7 +164,7 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
     ----------
     result : Result
     out : path
-        ``*.gif`` (Pillow) or ``*.mp4`` (ffmpeg).
+        ``*.gif`` (Pillow) or ``*.mp4`` (H.264, imageio-ffmpeg's ffmpeg).
     exaggerate : float, optional
         Factor on ``w1`` (default :func:`auto_exaggeration`).
     fps : float
@@ -152,8 +189,9 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
     if ext not in FORMATS:
         raise ConfigError("--out", f"{str(out)!r} has an unknown extension; allowed: .gif, .mp4")
     if ext == ".mp4" and not mp4_available():
-        raise ConfigError("--out", "writing .mp4 needs ffmpeg on the PATH, and none was found; install it "
-                                   "(Debian: apt-get install ffmpeg) or write a .gif")
+        raise ConfigError("--out", "writing .mp4 needs the ffmpeg that the imageio-ffmpeg package ships, and none "
+                                   "was found; reinstall eulerdisk's dependencies (or set IMAGEIO_FFMPEG_EXE) or "
+                                   "write a .gif")
     if not (fps > 0 and speed > 0):
         raise ConfigError("--fps/--speed", "both must be > 0")
     ex = auto_exaggeration(result) if exaggerate is None else float(exaggerate)
@@ -206,7 +244,6 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
 
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
-    from matplotlib import animation
 
     fig = plt.figure(figsize=size, dpi=dpi)
     ax = fig.add_subplot(projection="3d")
@@ -263,11 +300,7 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
             if ext == ".gif":
                 _write_gif(fig, draw, n, fps, tmp)
             else:
-                writer = animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
-                with writer.saving(fig, tmp, dpi):
-                    for i in range(n):
-                        draw(i)
-                        writer.grab_frame()
+                _write_mp4(fig, draw, n, fps, tmp)
     finally:
         plt.close(fig)
     return AnimationInfo(path=out, frames=n, fps=float(fps), speed=float(speed), exaggerate=ex, t0=float(a),
