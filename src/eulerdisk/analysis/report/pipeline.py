@@ -66,7 +66,7 @@ def reproduce(out: str | Path, *, quick: bool = False, log: Callable[[str], None
     s = snd.make_sound(runs["pseudosteady"], "w1")
     wav = snd.write_wav(s, out / "disk.wav")
     spec_png = snd.spectrogram_png(s, out / "disk_spectrogram.png",
-                                   title=f"Sound of w1, pseudosteady run, {s.speed:g}x speed")
+                                   title=f"Sound of w1, pseudosteady run, {s.speed:g}x speed, pitch x {s.pitch:g}")
     log("  animation")
     ps = runs["pseudosteady"]
     anim = an.animate(ps, out / "disk.gif", fps=8 if quick else 12, speed=1.0, dpi=60 if quick else 72)
@@ -84,7 +84,7 @@ def reproduce(out: str | Path, *, quick: bool = False, log: Callable[[str], None
                           "summary": runs[c.name].summary} for c in case_list},
         "claims": [c.to_json() for c in claims],
         "figures": {k: str(v.relative_to(out)) for k, v in figs.items()},
-        "sound": {"file": "disk.wav", "spectrogram": spec_png.name, "speed": s.speed, "rate": s.rate,
+        "sound": {"file": "disk.wav", "spectrogram": spec_png.name, "speed": s.speed, "pitch": s.pitch, "rate": s.rate,
                   "description": s.describe()},
         "animation": {"file": "disk.gif", "frames": anim.frames, "fps": anim.fps, "exaggerate": anim.exaggerate,
                       "description": anim.describe()},
