@@ -130,7 +130,7 @@ def register(sub) -> None:
     s.add_argument("--end", type=_float("--end"), help="simulated end time [s]")
     s.set_defaults(func=run_sound)
 
-    a = sub.add_parser("animate", help="a 3-D animation of a run (GIF, or MP4: H.264 by the ffmpeg that imageio-ffmpeg ships)")
+    a = sub.add_parser("animate", help="a 3-D animation of a run (GIF, or MP4 by the ffmpeg imageio-ffmpeg ships)")
     a.add_argument("result", metavar="RESULT.nc", help="a result.nc (or the folder holding it)")
     a.add_argument("--out", metavar="disk.gif|disk.mp4", help="output (default disk.gif beside RESULT.nc)")
     a.add_argument("--exaggerate", type=_float("--exaggerate"), metavar="N",
