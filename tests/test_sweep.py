@@ -222,6 +222,43 @@ def test_outputs_on_disk(tmp_path):
     assert all(r["status"] == "completed" for r in rows)
     assert _done_per_case(out) == {i: 1 for i in range(6)}
     assert (out / "manifest.json").stat().st_mode & 0o044  # readable by others (umask)
+    table = _assert_parquet_is_the_csv(out)
+    assert table.column("contact_lost_at_s").null_count == 6  # a missing value: never lost, null
+    assert table.column("initial.theta0_deg").to_pylist() == [15.0, 20.0, 25.0] * 2
+    assert table.column("t_final_s").to_pylist() == list(ds["t_final_s"].values)
+    assert not list(out.glob(".*tmp*"))
+
+
+def _assert_parquet_is_the_csv(out):
+    """summary.parquet has summary.csv's columns and rows, each value the CSV's (exactly: floats are
+    written with repr), typed: an empty CSV cell is null (or an empty string in a string column)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(out / "summary.parquet")
+    with open(out / "summary.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert table.column_names == list(rows[0]) and table.num_rows == len(rows)
+    for name in table.column_names:
+        typ = table.schema.field(name).type
+        assert typ in (pa.float64(), pa.int64(), pa.string(), pa.bool_()), (name, typ)
+        for got, row in zip(table.column(name).to_pylist(), rows):
+            cell = row[name]
+            if cell == "":
+                assert got is None or (typ == pa.string() and got == ""), (name, got)
+            elif typ == pa.float64():
+                assert got == float(cell), (name, got, cell)
+            elif typ == pa.int64():
+                assert got == int(cell), (name, got, cell)
+            elif typ == pa.bool_():
+                assert cell in ("true", "false") and got == (cell == "true"), (name, got, cell)
+            else:
+                assert got == cell, (name, got, cell)
+    types = {f.name: f.type for f in table.schema}
+    assert types["case"] == types["steps"] == types["n_impacts"] == pa.int64()
+    assert types["t_final_s"] == types["disk.youngs_modulus"] == pa.float64()
+    assert types["status"] == types["config_sha256"] == pa.string()
+    return table
 
 
 def test_a_failing_case_is_recorded_and_the_others_go_on(tmp_path, monkeypatch):
@@ -311,6 +348,9 @@ def test_interrupt_keeps_the_finished_cases_and_resume_finishes(tmp_path, monkey
     assert np.isnan(first.dataset["theta"].values[2:]).all()
     with open(out / "summary.csv", newline="") as fh:
         assert [r["status"] for r in csv.DictReader(fh)] == ["completed"] * 2 + ["pending"] * 4
+    table = _assert_parquet_is_the_csv(out)  # the pending cases: null in typed columns
+    assert table.column("steps").to_pylist()[2:] == [None] * 4 and table.column("steps").null_count == 4
+    assert table.column("t_final_s").null_count == 4
     monkeypatch.setattr(_sweep_worker, "run_case", real)
     second = run_sweep(spec, out, workers=0, progress=False, resume=True)
     assert not second.interrupted and (second.n_skipped, second.n_run) == (2, 4)
@@ -326,7 +366,8 @@ def test_python_api_raises_keyboard_interrupt(monkeypatch):
 
 def test_import_stays_light_and_sweep_is_the_function():
     code = ("import sys, eulerdisk, eulerdisk.sweeps, eulerdisk.cli.sweep\n"
-            "heavy = [k for k in ('dask', 'distributed', 'xarray', 'numba', 'matplotlib') if k in sys.modules]\n"
+            "heavy = [k for k in ('dask', 'distributed', 'xarray', 'numba', 'matplotlib', 'pyarrow', 'librosa',\n"
+            "                     'imageio_ffmpeg') if k in sys.modules]\n"
             "assert not heavy, heavy\n"
             "assert eulerdisk.sweep is eulerdisk.sweeps.sweep\n")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)

@@ -24,8 +24,9 @@ def register(subparsers) -> None:
     """Add the ``sweep`` and ``sweep-plot`` subcommands."""
     s = subparsers.add_parser(
         "sweep", help="run a parameter sweep (grid, explicit cases or Latin hypercube) locally or on a Dask cluster",
-        description="Run every case of SWEEP.toml; write DIR/sweep.nc (dims case x t), DIR/summary.csv and one "
-                    "file per case as it finishes.  See examples/sweep_*.toml.")
+        description="Run every case of SWEEP.toml; write DIR/sweep.nc (dims case x t), DIR/summary.csv (and the same "
+                    "table typed as DIR/summary.parquet) and one file per case as it finishes.  See "
+                    "examples/sweep_*.toml.")
     s.add_argument("sweep_file", metavar="SWEEP.toml")
     s.add_argument("--out", metavar="DIR", help="output folder (default out/<sweep file name>)")
     where = s.add_mutually_exclusive_group()
@@ -99,7 +100,7 @@ def run_sweep_command(args) -> int:
         skipped = f", {outcome.n_skipped} already done" if outcome.n_skipped else ""
         print(f"sweep: {outcome.n_cases} cases ({counts}){skipped}; ran {outcome.n_run} on {outcome.executor} "
               f"in {wall:.1f} s ({rate:.0f} cases/min)")
-        print(f"wrote {outcome.paths['dataset']}, {outcome.paths['table']}")
+        print(f"wrote {outcome.paths['dataset']}, {outcome.paths['table']}, {outcome.paths['parquet']}")
     if outcome.n_failed:
         _say(f"eulerdisk: {outcome.n_failed} of {outcome.n_cases} cases failed (status failed; messages in "
              f"{outcome.paths['table']}); the other cases are complete")

@@ -19,7 +19,7 @@ ones. dask is imported only for ``scheduler=``.
 The rooms of this package:
 
 - ``spec``: the sweep file format, validation, the cases (grid, explicit, Latin hypercube);
-- ``store``: the output folder (manifest, one file per case, journal, summary.csv, sweep.nc);
+- ``store``: the output folder (manifest, one file per case, journal, summary.csv/.parquet, sweep.nc);
 - ``worker``: one case in a worker process (simulate, resample to the common grid);
 - ``backends``: where cases run (this process, a local process pool, dask.distributed);
 - ``driver``: :func:`run_sweep` and :func:`sweep`, which tie the others together;

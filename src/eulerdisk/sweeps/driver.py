@@ -30,7 +30,7 @@ from eulerdisk.sweeps.spec import SweepSpec, build_spec, check_startable, load_s
 __all__ = ["sweep", "run_sweep", "load_sweep", "build_spec", "spec_from_dict", "open_sweep", "SweepSpec",
            "SweepOutcome", "SweepError", "default_workers"]
 
-#: rewrite summary.csv at most this often while a sweep runs [s]
+#: rewrite summary.csv and summary.parquet at most this often while a sweep runs [s]
 TABLE_PERIOD = 30.0
 
 
@@ -143,7 +143,7 @@ def run_sweep(
     echo : callable, optional
         Where one-line notices go (default: stderr).
     write_outputs : bool
-        Write ``sweep.nc``/``sweep.zarr`` and ``summary.csv`` at the end (the per-case files are
+        Write ``sweep.nc``/``sweep.zarr``, ``summary.csv`` and ``summary.parquet`` at the end (the per-case files are
         always written).
 
     Returns
@@ -220,7 +220,7 @@ def run_sweep(
             if summ["status"] not in ("completed",):
                 bar.set_postfix_str(_postfix(outcome.statuses), refresh=False)
             if write_outputs and time.monotonic() - last_table[0] > TABLE_PERIOD:
-                store.write_table(sd.path / store.TABLE, manifest, records)
+                store.write_tables(sd.path, manifest, records)
                 last_table[0] = time.monotonic()
 
         payloads = [make_payload(c, spec.dt, spec.n_t, spec.variables, __version__) for c in todo]
@@ -246,8 +246,9 @@ def run_sweep(
         outcome.dataset = ds
         if write_outputs:
             outcome.paths["dataset"] = store.write_dataset(sd, ds, spec.format)
-            store.write_table(sd.path / store.TABLE, manifest, records)
+            store.write_tables(sd.path, manifest, records)
             outcome.paths["table"] = sd.path / store.TABLE
+            outcome.paths["parquet"] = sd.path / store.PARQUET
         return outcome
     finally:
         sd.close()
@@ -334,7 +335,7 @@ def sweep(
     variables : list of str, optional
         Result variables to keep (default all).
     out : str or Path, optional
-        Write the sweep there (per-case files as they finish, ``sweep.nc``, ``summary.csv``);
+        Write the sweep there (per-case files as they finish, ``sweep.nc``, ``summary.csv``, ``summary.parquet``);
         default: a temporary folder, removed afterwards.
     workers : int, optional
         Local worker processes (default: every core; 0: in this process).  With local

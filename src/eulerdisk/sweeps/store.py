@@ -12,6 +12,7 @@ Layout of ``DIR``::
                          one ``done`` line per finished case (``lost`` if its file vanished)
     sweep.nc | sweep.zarr  the whole sweep, dims case x t (assembled at the end, atomically)
     summary.csv          one row per case: the swept values and every summary field
+    summary.parquet      the same table, typed (float64, int64, string, bool; missing as null)
     .lock                held (flock) while a driver works on the folder
 
 A case is finished when its file exists, loads, and its record's config hash is the
@@ -44,10 +45,11 @@ SWEEP_COPY = "sweep.toml"
 CASES = "cases"
 JOURNAL = "journal.jsonl"
 TABLE = "summary.csv"
+PARQUET = "summary.parquet"
 LOCK = ".lock"
 DATASETS = {"netcdf": "sweep.nc", "zarr": "sweep.zarr"}
 #: our files; ``--force`` removes these and nothing else
-OWN = (MANIFEST, SWEEP_COPY, CASES, JOURNAL, TABLE, *DATASETS.values())
+OWN = (MANIFEST, SWEEP_COPY, CASES, JOURNAL, TABLE, PARQUET, *DATASETS.values())
 #: statuses of a case that has a result (an interrupted case is run again on resume)
 FINISHED = ("completed", "theta_min", "contact_lost", "slip", "failed", "inconsistent", "zeno")
 PENDING = "pending"
@@ -315,6 +317,55 @@ def write_table(path: Path, manifest: dict[str, Any], records: dict[int, dict[st
     for r in rows:
         w.writerow([_csv_cell(v) for v in r])
     atomic_write_bytes(path, buf.getvalue().encode())
+
+
+#: summary columns typed by name when no case has a value yet (else by their values)
+_STRING_COLUMNS = {"status", "message", "contact_model", "sliding_method", "method", "model_warnings",
+                   "eulerdisk_version", "config_sha256"}
+_INT_COLUMNS = {"case", "n_impacts", "n_slip_onsets", "rhs_evaluations", "steps"}
+
+
+def _missing(v: Any) -> bool:
+    return v is None or (isinstance(v, float) and not math.isfinite(v))
+
+
+def _arrow_column(name: str, values: list[Any]):
+    """One column of the summary table as a typed pyarrow array: the CSV's values, with the CSV's
+    empty cells (None, a non-finite float) as null; all booleans -> bool, all integers -> int64,
+    numbers -> float64, else the CSV's text (a list as its JSON) -> string."""
+    import pyarrow as pa
+
+    present = [v for v in values if not _missing(v)]
+    cells = [None if _missing(v) else v for v in values]
+    if name in _STRING_COLUMNS or any(isinstance(v, (str, list, tuple)) for v in present):
+        return pa.array([None if v is None else _csv_cell(v) for v in cells], type=pa.string())
+    if present and all(isinstance(v, bool) for v in present):
+        return pa.array(cells, type=pa.bool_())
+    if any(isinstance(v, bool) for v in present):  # booleans mixed with numbers: as the CSV writes them
+        return pa.array([None if v is None else _csv_cell(v) for v in cells], type=pa.string())
+    if all(isinstance(v, int) for v in present) and (present or name in _INT_COLUMNS):
+        return pa.array(cells, type=pa.int64())
+    if all(isinstance(v, (int, float)) for v in present):
+        return pa.array([None if v is None else float(v) for v in cells], type=pa.float64())
+    return pa.array([None if v is None else _csv_cell(v) for v in cells], type=pa.string())
+
+
+def write_parquet(path: Path, manifest: dict[str, Any], records: dict[int, dict[str, Any]]) -> None:
+    """``summary.parquet``: the rows and columns of ``summary.csv``, typed (see :func:`_arrow_column`),
+    atomically (pyarrow, imported here only: ``import eulerdisk`` stays light)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    header, rows = table_rows(manifest, records)
+    table = pa.table({h: _arrow_column(h, [r[j] for r in rows]) for j, h in enumerate(header)})
+    with atomic_path(path, suffix=".parquet.tmp") as tmp:
+        pq.write_table(table, tmp)
+
+
+def write_tables(folder: Path, manifest: dict[str, Any], records: dict[int, dict[str, Any]]) -> None:
+    """``summary.csv`` and ``summary.parquet`` in ``folder``."""
+    write_table(folder / TABLE, manifest, records)
+    write_parquet(folder / PARQUET, manifest, records)
 
 
 def assemble(sd: SweepDir, manifest: dict[str, Any], records: dict[int, dict[str, Any]], source_text: str = ""):
