@@ -10,7 +10,7 @@ low. Time and pitch are therefore scaled **independently**:
   The default ``"auto"`` puts the loudest simulated tone near 700 Hz (``P = 700 Hz / f_loudest``,
   two significant digits), or leaves it alone (``P = 1``) if it is already audible
   (200 Hz - 4 kHz). For the paper's run that is ``P = 270``: the forcing 1.9-9 Hz is heard at
-  0.5-2.4 kHz, the loudest tone at ~710 Hz; the 84 Hz ring (x 270 = 23 kHz) lies above the
+  0.5-2.4 kHz, the loudest tone (2.62 Hz) at 706 Hz; the 84 Hz ring (x 270 = 23 kHz) lies above the
   sound's band and is filtered out (``--pitch 20`` hears it at 1.7 kHz). ``"tape"`` means
   ``P = S``: played faster like a tape, every frequency multiplied by the speed, as before.
 
