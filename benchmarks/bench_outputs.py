@@ -4,7 +4,8 @@ For ``pseudosteady`` (16 s) and ``toy`` (to theta = 0.01 deg, its preset's end),
 one machine:
 
 1. **The whole process**, ``eulerdisk run <preset> --out <tmp> --quiet --force`` as a fresh
-   subprocess with the kernels cached (best of ``--repeats``), against the run's own integration
+   subprocess with the kernels cached (a first run of each, not timed, compiles them; then best
+   of ``--repeats``), against the run's own integration
    time (``wall_s`` of its summary), broken down by the command's ``--timings`` into: the
    interpreter and the CLI's imports (the process's wall time less the command's own), setup
    (config, the disk-space check), simulate less the integration (loading the cached kernels,
@@ -175,7 +176,8 @@ def main(argv=None) -> int:
           f"load average {os.getloadavg()[0]:.2f} at start, {time.strftime('%Y-%m-%d %H:%M')}\n")
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
-        run_process("pseudosteady", tmp / "warmup", extra=["--set", "run.t_end=0.01"])  # the kernels cached
+        for preset in PRESETS:  # every kernel each run calls compiled and cached (the toy's sliding on Radau too)
+            run_process(preset, tmp / f"warmup_{preset}", extra=["--no-figures"])
         rows = {}
         for preset in PRESETS:
             best = None

@@ -73,6 +73,102 @@ SUMMARY_KEYS = (
 )
 
 
+class Column:
+    """One variable of :class:`Columns`: its dimensions, numpy values and attributes (the part of
+    ``xarray.DataArray``'s interface the run path uses: ``values``, ``attrs``, ``dims``,
+    ``dtype``, ``ndim``, ``shape``)."""
+
+    __slots__ = ("dims", "values", "attrs")
+
+    def __init__(self, dims: tuple[str, ...], values: np.ndarray, attrs: dict[str, Any]):
+        self.dims = tuple(dims)
+        self.values = values
+        self.attrs = attrs
+
+    @property
+    def dtype(self):
+        return self.values.dtype
+
+    @property
+    def ndim(self) -> int:
+        return self.values.ndim
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return self.values.shape
+
+
+class Columns:
+    """A result's variables as plain numpy arrays, without xarray: what a run and its outputs
+    need (the summary, the NetCDF writer, the figures), with the part of ``xarray.Dataset``'s
+    interface they use (``ds[name].values``, ``name in ds``, ``ds.sizes``, ``ds.attrs``,
+    ``ds.variables``). :meth:`to_dataset` gives the Dataset (:attr:`Result.dataset` calls it on
+    first access). Importing xarray and building a Dataset costs a fresh process 1.3 s (xarray
+    looks for dask, which the sweeps install, at its first Variable); a run needs neither."""
+
+    def __init__(self, data: dict[str, Column], coords: dict[str, Column], attrs: dict[str, Any] | None = None):
+        self.coords = dict(coords)
+        self.data_vars = dict(data)
+        self.attrs = dict(attrs or {})
+
+    def __getitem__(self, name: str) -> Column:
+        return self.data_vars[name] if name in self.data_vars else self.coords[name]
+
+    def __setitem__(self, name: str, col: Column) -> None:
+        self.data_vars[name] = col
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.data_vars or name in self.coords
+
+    @property
+    def variables(self) -> dict[str, Column]:
+        """Every variable, the coordinates first (as ``xarray.Dataset.variables`` orders them)."""
+        return {**self.coords, **self.data_vars}
+
+    @property
+    def sizes(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for c in self.variables.values():
+            for d, n in zip(c.dims, c.shape):
+                out.setdefault(d, n)
+        return out
+
+    def to_dataset(self):
+        """The ``xarray.Dataset`` of these variables (sharing their arrays)."""
+        import xarray as xr
+
+        ds = xr.Dataset({k: (c.dims, c.values, c.attrs) for k, c in self.data_vars.items()},
+                        coords={k: (c.dims, c.values, c.attrs) for k, c in self.coords.items()})
+        ds.attrs.update(self.attrs)
+        return ds
+
+    @classmethod
+    def from_dataset(cls, ds) -> Columns:
+        return cls({k: Column(v.dims, v.values, dict(v.attrs)) for k, v in ds.data_vars.items()},
+                   {k: Column(v.dims, v.values, dict(v.attrs)) for k, v in ds.coords.items()}, dict(ds.attrs))
+
+
+def write_netcdf4(cols: Columns, attrs: dict[str, Any], encoding: dict[str, dict[str, Any]], path) -> None:
+    """Write ``cols`` as a NetCDF-4 file at ``path`` with netCDF4 itself (no xarray): a
+    dimension per dimension name, a variable per column (the coordinates first, ``t`` a
+    coordinate variable, so xarray reads it back as the Dataset it was), each with its
+    attributes and its ``encoding`` (:func:`netcdf_encoding`); no fill value (every value is
+    written); the global ``attrs``."""
+    import netCDF4
+
+    with netCDF4.Dataset(path, "w", format="NETCDF4") as nc:
+        for dim, n in cols.sizes.items():
+            nc.createDimension(dim, n)
+        for name, col in cols.variables.items():
+            e = dict(encoding.get(name, {}))
+            dtype = np.dtype(e.pop("dtype", col.dtype))
+            v = nc.createVariable(name, dtype, col.dims, fill_value=False, **e)
+            v.setncatts({k: val for k, val in col.attrs.items()})
+            if col.values.size:
+                v[:] = np.asarray(col.values).astype(dtype, copy=False)
+        nc.setncatts(attrs)
+
+
 class Result:
     """A simulation's output.
 
@@ -90,9 +186,36 @@ class Result:
     """
 
     def __init__(self, dataset, summary: dict[str, Any], config: Config):
-        self.dataset = dataset
+        self._dataset = dataset
+        self._columns: Columns | None = None
         self.summary = summary
         self.config = config
+
+    @property
+    def dataset(self):
+        """The result as an ``xarray.Dataset`` (built from :attr:`columns` on first access: a run
+        and its outputs, ``eulerdisk run``, never import xarray)."""
+        if self._dataset is None:
+            self._dataset = self._columns.to_dataset()
+        return self._dataset
+
+    @dataset.setter
+    def dataset(self, ds) -> None:
+        self._dataset = ds
+        self._columns = None
+
+    @property
+    def columns(self):
+        """The variables as numpy arrays, without xarray: a :class:`Columns`, or the Dataset when
+        the result was loaded or built from one (both give ``[name].values``, ``.attrs``,
+        ``.sizes`` and ``name in``)."""
+        return self._columns if self._columns is not None else self._dataset
+
+    @classmethod
+    def _from_columns(cls, columns: Columns, summary: dict[str, Any], config: Config) -> Result:
+        r = cls(None, summary, config)
+        r._columns = columns
+        return r
 
     @property
     def status(self) -> str:
@@ -101,12 +224,10 @@ class Result:
     def __repr__(self) -> str:
         s = self.summary
         return (f"<eulerdisk.Result status={s['status']!r} t_final={s['t_final_s']:.6g} s "
-                f"theta_final={s['theta_final_deg']:.6g} deg samples={self.dataset.sizes['t']}>")
+                f"theta_final={s['theta_final_deg']:.6g} deg samples={self.columns.sizes['t']}>")
 
     @classmethod
     def from_raw(cls, cfg: Config, raw) -> Result:
-        import xarray as xr
-
         from eulerdisk.core.outputs import (
             OUTPUT_COLUMNS,
             contact_kinematics,
@@ -149,15 +270,13 @@ class Result:
         }
         with np.errstate(divide="ignore", invalid="ignore"):
             data["friction_ratio"] = np.where(col["Fz"] > 0, data["friction_force"] / col["Fz"], np.inf)
-        ds = xr.Dataset(
-            {k: ("t", np.asarray(data[k], dtype=float), {"units": u, "long_name": ln})
-             for k, (u, ln) in VARIABLES.items()},
-            coords={"t": ("t", np.asarray(raw.t, dtype=float), {"units": "s", "long_name": "time"})},
-        )
+        ds = Columns({k: Column(("t",), np.asarray(data[k], dtype=float), {"units": u, "long_name": ln})
+                      for k, (u, ln) in VARIABLES.items()},
+                     coords={"t": Column(("t",), np.asarray(raw.t, dtype=float), {"units": "s", "long_name": "time"})})
         units, long_name, values, meanings = FLAG_VARIABLES["contact_state"]
-        ds["contact_state"] = ("t", np.asarray(state, dtype=np.int8),
-                               {"units": units, "long_name": long_name,
-                                "flag_values": np.array(values, dtype=np.int8), "flag_meanings": meanings})
+        ds["contact_state"] = Column(("t",), np.asarray(state, dtype=np.int8),
+                                     {"units": units, "long_name": long_name,
+                                      "flag_values": np.array(values, dtype=np.int8), "flag_meanings": meanings})
         events = [] if contact is None else contact["events"]
         kinds = EVENT_KIND_MEANINGS.split()
         ev = {
@@ -173,7 +292,7 @@ class Result:
                 attrs.update(flag_values=np.arange(len(kinds), dtype=np.int8), flag_meanings=EVENT_KIND_MEANINGS)
             elif name.startswith("event_state"):
                 attrs.update(flag_values=np.array(values, dtype=np.int8), flag_meanings=meanings)
-            ds[name] = ("event", ev[name], attrs)
+            ds[name] = Column(("event",), ev[name], attrs)
         summary = _summary(cfg, raw, ds, col["contact_height_residual"], col["contact_velocity_residual"])
         ds.attrs.update({
             "title": "eulerdisk simulation",
@@ -187,7 +306,7 @@ class Result:
             "Conventions": "CF-1.8",
             "references": "R. Villanueva and M. Epstein, Vibrations of Euler's disk, Phys. Rev. E 71, 066609 (2005)",
         })
-        return cls(ds, summary, cfg)
+        return cls._from_columns(ds, summary, cfg)
 
     @classmethod
     def from_netcdf(cls, path: str | Path) -> Result:
@@ -218,13 +337,13 @@ class Result:
             times stay float64. See :func:`netcdf_encoding`.
         """
         precision = precision or self.config.run.output_precision
-        enc = netcdf_encoding(self.dataset, precision)
-        ds = self.dataset
+        cols = self._columns if self._columns is not None else Columns.from_dataset(self._dataset)
+        enc = netcdf_encoding(cols, precision)
+        attrs = dict(cols.attrs)
         if precision != "float64":
-            ds = ds.copy(deep=False)
-            ds.attrs["output_precision"] = PRECISION_WORDS[precision]
+            attrs["output_precision"] = PRECISION_WORDS[precision]
         with atomic_path(path) as tmp:
-            ds.to_netcdf(tmp, engine="netcdf4", encoding=enc)
+            write_netcdf4(cols, attrs, enc, tmp)
 
     def summary_json(self) -> str:
         return json.dumps(self.summary, indent=2, allow_nan=False, default=_json_default) + "\n"

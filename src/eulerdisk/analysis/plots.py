@@ -305,8 +305,14 @@ def friction_ratio_figure(ds, cfg):
         top = max([hi_q, *refs])
         bottom = min([lo_q, *[r for r in refs if r > 0]])
         if bottom > 0 and top / bottom > 10**1.5:
+            from matplotlib.ticker import FuncFormatter, NullFormatter
+
             ax.set_yscale("log")
             ax.set_ylim(bottom / 1.5, top * 1.5)
+            # plain numbers (0.01, 0.1, 1): the default 10^n labels are mathtext, whose parser costs
+            # this figure more than drawing it
+            ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+            ax.yaxis.set_minor_formatter(NullFormatter())
     if t.size > 1 and t[-1] > t[0]:
         ax.set_xlim(t[0], t[-1])
     ax.set_xlabel("t (s)")
@@ -347,7 +353,7 @@ def write_figures(result, folder: str | Path) -> list[Path]:
     docstring).
     """
     folder = Path(folder)
-    ds = result.dataset
+    ds = result.columns
     cfg = result.config
     if ds.sizes["t"] < 2:
         return []

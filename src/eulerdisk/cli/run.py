@@ -77,8 +77,6 @@ class Timings:
 
 def run_run(args) -> int:
     timings = Timings()
-    from eulerdisk.result import atomic_write_bytes, netcdf_bytes
-    from eulerdisk.simulation import simulate
 
     cfg, name = resolve(args.source, args.set or [])
     out = Path(args.out) if args.out else Path("out") / name
@@ -91,7 +89,23 @@ def run_run(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise ConfigError("--out", f"cannot create {str(out)!r}: {e.strerror or e}") from None
-    prefetch(figures=not args.no_figures)
+    from eulerdisk.cli import _figure_process
+
+    painter = None if args.no_figures else _figure_process.start()  # before any thread: it forks
+    try:
+        return _run_and_write(args, cfg, name, out, timings, painter)
+    finally:
+        if painter is not None:
+            painter.cancel()
+
+
+def _run_and_write(args, cfg, name: str, out: Path, timings: Timings, painter) -> int:
+    """The run and its outputs; ``painter`` (a :class:`~eulerdisk.cli._figure_process.FigureProcess`,
+    or None: this process draws) draws the figures while this process writes the rest."""
+    from eulerdisk.result import atomic_write_bytes, netcdf_bytes
+    from eulerdisk.simulation import simulate
+
+    prefetch(figures=not args.no_figures and painter is None)
     timings.mark("setup")
     try:
         result = simulate(cfg, progress=not args.quiet)
@@ -102,14 +116,20 @@ def run_run(args) -> int:
     s = result.summary
     fig_dir = out / "figures"
     nc = out / "result.nc"
+    if args.force and fig_dir.is_dir():  # no stale figures of an earlier run
+        shutil.rmtree(fig_dir)
+    if painter is not None and result.columns.sizes["t"] >= 2:
+        try:
+            painter.submit(result, fig_dir)
+        except RuntimeError as e:
+            print(f"eulerdisk: warning: {e}; drawing the figures in this process", file=sys.stderr)
+            painter = None
     try:
-        if args.force and fig_dir.is_dir():  # no stale figures of an earlier run
-            shutil.rmtree(fig_dir)
         with writing(out / "config.toml"):
             atomic_write_bytes(out / "config.toml", cfg.to_toml().encode())
         with writing(out / "summary.json"):  # before result.nc: small, and kept if the NetCDF cannot be
             atomic_write_bytes(out / "summary.json", result.summary_json().encode())
-        with writing(nc, netcdf_bytes(result.dataset.sizes["t"], precision=cfg.run.output_precision),
+        with writing(nc, netcdf_bytes(result.columns.sizes["t"], precision=cfg.run.output_precision),
                      note=f"the run's summary is in {str(out / 'summary.json')!r} and its config in "
                           f"{str(out / 'config.toml')!r}; its time series were not written"):
             timings.mark("summary")
@@ -127,11 +147,9 @@ def run_run(args) -> int:
     print_model_warnings(cfg, s)
     figs = []
     if not args.no_figures:
-        from eulerdisk.analysis.plots import write_figures
-
         try:
             with writing(fig_dir, note=f"result.nc, summary.json and config.toml are complete in {out}"):
-                figs = write_figures(result, fig_dir)
+                figs = _figures(result, fig_dir, painter)
             timings.mark("figures")
         except KeyboardInterrupt:
             print(f"eulerdisk: interrupted while writing the figures; result.nc, summary.json and config.toml "
@@ -152,6 +170,19 @@ def run_run(args) -> int:
         print(f"eulerdisk: solver failed: {s['message']}; partial result written to {out}", file=sys.stderr)
         return EXIT_FAILED
     return EXIT_OK
+
+
+def _figures(result, fig_dir: Path, painter) -> list[Path]:
+    """The figures: those the figure process drew, or drawn here (no process, or it failed
+    otherwise than by a file that could not be written, which ``writing`` reports)."""
+    if painter is not None and painter.sent:
+        try:
+            return painter.wait()
+        except RuntimeError as e:
+            print(f"eulerdisk: warning: {e}; drawing them in this process", file=sys.stderr)
+    from eulerdisk.analysis.plots import write_figures
+
+    return write_figures(result, fig_dir)
 
 
 def print_model_warnings(cfg, summary: dict) -> None:
