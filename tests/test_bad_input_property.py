@@ -136,6 +136,7 @@ EXPECT = {
     "run.theta_min_deg": lambda v: 0 < v < 90,
     "run.mu_max": lambda v: v is None or v > 0,
     "run.output_dt": _pos,
+    "run.output_precision": _one_of("float64", "float32"),
     "solver.method": _one_of("auto", "dop853", "radau", "quasistatic"),
     "solver.rtol": lambda v: 1e-14 <= v <= 1e-3,
     "solver.atol": lambda v: 0 < v <= 1e-3,
