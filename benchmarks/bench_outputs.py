@@ -18,8 +18,8 @@ one machine:
    samples could reach (a second-difference predictor on the bit patterns, then byte-shuffled
    zlib 9: what the data's own noise leaves; not a format any NetCDF reader decodes).
 3. **The same outputs written the naive way** (the baseline, side by side in this process):
-   ``Dataset.to_netcdf`` uncompressed, and the 8 figures drawn with pyplot, ``tight_layout``,
-   mathtext labels and every sample, as before issue 10.
+   ``Dataset.to_netcdf`` uncompressed, and the same 8 figures drawn as before issue 10: every
+   sample, pyplot, ``tight_layout`` (:func:`naive_figures`).
 4. **The one-time compilation** after a fresh install: ``eulerdisk run pseudosteady`` with an
    empty ``NUMBA_CACHE_DIR`` (``--no-compile`` skips it: about a minute).
 
@@ -93,45 +93,31 @@ def lossless_floor(ds) -> float:
 
 
 def naive_figures(result, folder: Path) -> float:
-    """The 8 figures as ``eulerdisk run`` drew them before issue 10: pyplot, tight_layout, mathtext
-    labels, every sample. Returns the wall time."""
+    """The same 8 figures drawn the way ``eulerdisk run`` drew them before issue 10: every sample
+    (no min/max envelope), pyplot figures laid out by ``tight_layout`` at saving, PNG at zlib
+    level 6. The package's own drawing functions, with those three things put back (patched for
+    the call). Returns the wall time."""
     import matplotlib
 
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
-    folder.mkdir(parents=True, exist_ok=True)
-    ds, cfg = result.dataset, result.config
-    t0 = time.perf_counter()
-    k, R = cfg.k_per_s, cfg.disk.radius
-    sf = cfg.disk.youngs_modulus * R * cfg.disk.thickness
-    t = ds["t"].values
-    kt = k * t
-    series = [("w1_over_R", kt, ds["w1"].values / R, r"$w_1/R$"), ("psi_dot_over_k", kt, ds["psi_dot"].values / k,
-              r"$\dot\psi/k$"), ("friction_force", kt, ds["friction_force"].values / sf, r"$|F_t|/(E R c)$"),
-              ("normal_force", kt, ds["normal_force"].values / sf, r"$N/(E R c)$"),
-              ("contact_path", ds["contact_x"].values, ds["contact_y"].values, "y (m)"),
-              ("theta", t, np.degrees(ds["theta"].values), r"$\theta$ (deg)"),
-              ("friction_ratio", t, ds["friction_ratio"].values, r"$|F_t|/N$")]
-    for name, x, y, label in series:
-        fig, ax = plt.subplots(figsize=(7.0, 4.2), dpi=110)
-        ax.plot(x, y, lw=0.6)
-        ax.set_ylabel(label)
-        ax.set_xlabel(r"$k t$   ($k=\sqrt{\nu E/(\rho c R)}$)")
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(folder / f"{name}.png")
-        plt.close(fig)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.0, 5.6), dpi=110, sharex=True)
-    e, d = ds["energy"].values, ds["dissipated"].values
-    a1.plot(t, e)
-    a1.plot(t, d)
-    a1.plot(t, e + d, "k--")
-    a2.plot(t, (e + d - e[0]) / abs(e[0]))
-    fig.tight_layout()
-    fig.savefig(folder / "energy.png")
-    plt.close(fig)
-    return time.perf_counter() - t0
+    from eulerdisk.analysis import plots
+
+    def every_sample(x, ys, n_bins=plots.ENVELOPE_BINS):
+        return np.arange(np.asarray(x).size)
+
+    def pyplot_figure(nrows=1, ncols=1, *, figsize=(7.0, 4.2), dpi=110, **kw):
+        return plt.subplots(nrows, ncols, figsize=figsize, dpi=dpi, **kw)  # no layout engine: tight at save
+
+    saved = plots.envelope_indices, plots.new_figure, plots.PNG_COMPRESS_LEVEL
+    plots.envelope_indices, plots.new_figure, plots.PNG_COMPRESS_LEVEL = every_sample, pyplot_figure, 6
+    try:
+        t0 = time.perf_counter()
+        plots.write_figures(result, folder)
+        return time.perf_counter() - t0
+    finally:
+        plots.envelope_indices, plots.new_figure, plots.PNG_COMPRESS_LEVEL = saved
 
 
 def in_process(preset: str, tmp: Path) -> dict:
