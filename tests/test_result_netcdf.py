@@ -92,3 +92,17 @@ def test_the_config_precision_is_the_default(sliding_run, tmp_path):
 
     with netCDF4.Dataset(tmp_path / "r.nc") as nc:
         assert nc.variables["theta"].dtype == np.float32
+
+
+def test_a_change_to_the_dataset_is_what_is_written(sliding_run, tmp_path):
+    """Once the Dataset exists (an access to ``result.dataset``), it is the result: a variable
+    changed there is written, and drawn (``columns``)."""
+    import xarray as xr
+
+    r = eulerdisk.simulate(sliding_run.config.replace({"run.t_end": 0.01}))
+    assert r._dataset is None  # a run builds no Dataset
+    r.dataset["theta"] = r.dataset["theta"] * 0 + 0.25
+    assert np.all(r.columns["theta"].values == 0.25)
+    r.to_netcdf(tmp_path / "r.nc")
+    with xr.open_dataset(tmp_path / "r.nc") as back:
+        assert np.all(back["theta"].values == 0.25)

@@ -206,10 +206,11 @@ class Result:
 
     @property
     def columns(self):
-        """The variables as numpy arrays, without xarray: a :class:`Columns`, or the Dataset when
-        the result was loaded or built from one (both give ``[name].values``, ``.attrs``,
-        ``.sizes`` and ``name in``)."""
-        return self._columns if self._columns is not None else self._dataset
+        """The variables as numpy arrays, without xarray: a :class:`Columns`, or the Dataset once
+        there is one (loaded, built from one, or built by an access to :attr:`dataset`, whose
+        changes are then the result's); both give ``[name].values``, ``.attrs``, ``.sizes`` and
+        ``name in``."""
+        return self._dataset if self._dataset is not None else self._columns
 
     @classmethod
     def _from_columns(cls, columns: Columns, summary: dict[str, Any], config: Config) -> Result:
@@ -337,7 +338,7 @@ class Result:
             times stay float64. See :func:`netcdf_encoding`.
         """
         precision = precision or self.config.run.output_precision
-        cols = self._columns if self._columns is not None else Columns.from_dataset(self._dataset)
+        cols = Columns.from_dataset(self._dataset) if self._dataset is not None else self._columns
         enc = netcdf_encoding(cols, precision)
         attrs = dict(cols.attrs)
         if precision != "float64":

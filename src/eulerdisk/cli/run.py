@@ -116,15 +116,15 @@ def _run_and_write(args, cfg, name: str, out: Path, timings: Timings, painter) -
     s = result.summary
     fig_dir = out / "figures"
     nc = out / "result.nc"
-    if args.force and fig_dir.is_dir():  # no stale figures of an earlier run
-        shutil.rmtree(fig_dir)
-    if painter is not None and result.columns.sizes["t"] >= 2:
-        try:
-            painter.submit(result, fig_dir)
-        except RuntimeError as e:
-            print(f"eulerdisk: warning: {e}; drawing the figures in this process", file=sys.stderr)
-            painter = None
     try:
+        if args.force and fig_dir.is_dir():  # no stale figures of an earlier run
+            shutil.rmtree(fig_dir)
+        if painter is not None and result.columns.sizes["t"] >= 2:
+            try:
+                painter.submit(result, fig_dir)  # it draws while this process writes the rest
+            except RuntimeError as e:
+                print(f"eulerdisk: warning: {e}; drawing the figures in this process", file=sys.stderr)
+                painter = None
         with writing(out / "config.toml"):
             atomic_write_bytes(out / "config.toml", cfg.to_toml().encode())
         with writing(out / "summary.json"):  # before result.nc: small, and kept if the NetCDF cannot be
