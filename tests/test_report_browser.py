@@ -134,7 +134,9 @@ def test_report_in_headless_chromium(tmp_path, driver):
     assert any(i["alt"].startswith("animation") for i in images)
     assert audio.get("how") == "played", audio
     assert audio["error"] is None and audio["readyState"] >= 3 and audio["canPlay"]
-    assert audio["duration"] == pytest.approx(3.0 / 20, abs=0.01)  # the quick run, 20x faster
+    from eulerdisk.analysis.sound import DEFAULT_SPEED
+
+    assert audio["duration"] == pytest.approx(3.0 / DEFAULT_SPEED, abs=0.01)  # the quick run, DEFAULT_SPEED x faster
     assert audio["ended"] and audio["currentTime"] == pytest.approx(audio["duration"], abs=0.01)
     assert errors == [], errors
 
