@@ -72,7 +72,7 @@ class Dissipation:
     d2: float = 0.0
     d3: float = 0.0
     beta: float = 0.0
-    sgn: str = "tanh"
+    sgn: str = "exact"
     sgn_width: float = 1e-5
     model: str = "constant_moment"
     rolling_mu1: float = 0.0
