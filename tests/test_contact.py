@@ -47,23 +47,35 @@ def test_large_mu_gives_the_rolling_result_over_case_a(pseudosteady):
         assert np.max(np.abs(ds[name].values - rolling[name].values)) <= 1e-10 * scale, name
 
 
-def test_frictionless_table_keeps_the_horizontal_momentum(pseudosteady):
+@pytest.mark.parametrize("sgn", ["exact", "tanh"])
+def test_frictionless_table_keeps_the_horizontal_momentum(pseudosteady, sgn):
     """mu = 0: the centre of mass moves uniformly in x, y (no horizontal force ever acts); the
-    paper's disk from a pseudosteady launch with b = 0.1 m (its centre moving), for 1 s."""
+    paper's disk from a pseudosteady launch with b = 0.1 m (its centre moving), for 1 s.
+
+    The sliding state integrates the contact point's velocity v_P, not x1', y1' (docs/contact.md),
+    so x1' = v_P - (the rotation's part) carries the integrator's error, not only round-off: its
+    drift falls with the tolerance (exact law: 2.5e-8, 1.1e-9, 2.6e-11 m/s at rtol 1e-8, 1e-10,
+    1e-12; tanh: 6.7e-9, 1.5e-10, 3.8e-12). Checked at rtol 1e-12 against 1e-10 of the scale (a
+    margin of 40), and the drift must fall at least 10x from rtol 1e-10 to 1e-12: a horizontal
+    force in the model (a wrong sliding row) would not fall with the tolerance."""
     cfg = pseudosteady.replace({**COULOMB, "contact.mu": 0.0, "initial.b": 0.1, "run.t_end": 1.0,
-                                "run.output_dt": 1e-3, "model.rigid": True})
-    r = eulerdisk.simulate(cfg)
-    ds = r.dataset
-    assert r.status == "completed"
-    assert np.all(ds.contact_state.values == 1)  # it slides from the start
-    assert np.max(np.abs(ds.Fx.values)) == 0 and np.max(np.abs(ds.Fy.values)) == 0
-    t = ds.t.values
-    rim_speed = cfg.disk.radius * float(np.max(np.abs(ds.psi_dot.values)))  # the scale of x1', y1'
+                                "run.output_dt": 1e-3, "model.rigid": True, "dissipation.sgn": sgn})
+    drifts = []
+    for rtol in (1e-10, 1e-12):
+        r = eulerdisk.simulate(cfg.replace({"solver.rtol": rtol, "solver.atol": 1e-2 * rtol}))
+        ds = r.dataset
+        assert r.status == "completed"
+        assert np.all(ds.contact_state.values == 1)  # it slides from the start
+        assert np.max(np.abs(ds.Fx.values)) == 0 and np.max(np.abs(ds.Fy.values)) == 0
+        t = ds.t.values
+        rim_speed = cfg.disk.radius * float(np.max(np.abs(ds.psi_dot.values)))  # the scale of x1', y1'
+        drifts.append(max(float(np.max(np.abs(ds[v].values - ds[v].values[0]))) for v in ("x1_dot", "y1_dot")))
+        assert r.summary["energy_balance_error_rel"] < 1e-8
     for x, v in (("x1", "x1_dot"), ("y1", "y1_dot")):
         drift = ds[x].values - ds[x].values[0] - ds[v].values[0] * t
         assert np.max(np.abs(drift)) < 1e-10 * cfg.disk.radius, x
-        assert np.max(np.abs(ds[v].values - ds[v].values[0])) < 1e-10 * rim_speed, v
-    assert r.summary["energy_balance_error_rel"] < 1e-8
+    assert drifts[1] < 1e-10 * rim_speed, drifts
+    assert drifts[1] < 0.1 * drifts[0], drifts
 
 
 def test_frictionless_steady_precession_matches_its_closed_form(pseudosteady):
@@ -279,7 +291,7 @@ def test_newtons_laws_by_quadrature(pseudosteady, state):
     """The momenta of the disk's material points (quadrature, an independent route) change at
     the rate the external forces say: gravity, and in sliding the contact force
     ``N (-mu s, 1)`` at P and the dissipative moment."""
-    cfg = pseudosteady.replace({**COULOMB, "contact.mu": 0.4, "dissipation.sgn_width": 0.5})
+    cfg = pseudosteady.replace({**COULOMB, "contact.mu": 0.4, "dissipation.sgn": "tanh", "dissipation.sgn_width": 0.5})
     p = parameter_vector(cfg)
     q = CT.with_state(p, state)
     rng = np.random.default_rng(3)
@@ -413,11 +425,12 @@ def test_a_slip_that_fails_is_a_stick(pseudosteady):
     v_blend / |a_P| (|a_P| ~ mu g ~ 0.1 m/s^2, v_blend = 2.2e-9 m/s: ~1e-7 s). Without it the blended
     direction (v_P + v_blend s0) / |...| is undefined at v_P = -v_blend s0 and the step size
     collapses there (the toy with mu = 0.5 at 74.27 s). With mu below the friction rolling needs,
-    the same start slips on along s0: no stick."""
+    the same start slips on along s0: no stick. (The raw stepper with the regularised moment law:
+    the exact law's modes are chosen by the simulation driver, not by the stepper.)"""
     from eulerdisk.core import integrate as I
     from eulerdisk.simulation import initial_state
 
-    cfg = pseudosteady.replace({**COULOMB, "contact.mu": 0.01, "model.rigid": True})
+    cfg = pseudosteady.replace({**COULOMB, "contact.mu": 0.01, "model.rigid": True, "dissipation.sgn": "tanh"})
     p = parameter_vector(cfg)
     p[LY.P_RIGID] = 1.0
     yf = CT.to_free(initial_state(cfg), LY.ROLLING, p)[0]

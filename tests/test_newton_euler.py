@@ -15,6 +15,11 @@ eps |H_G| / h ~ 5e-8 N m; the residuals measured are <= 7e-3 of the tolerances 1
 1e-7 m g R (at h = 1e-5 s they reached 0.7 of them, and fell as h^2: truncation).  A wrong
 term is caught by orders of magnitude: each check has a must-fail twin built from a model mistake
 (a dropped coupling, a mis-set rotary flag, d3 ignored).
+
+These checks are of the regularised kernel (``rhs``, the moment with tanh(x / eps)), so their runs
+set ``dissipation.sgn = "tanh"`` (the presets' default is the exact law); the exact law's moments
+(sticking multipliers) go through the same Euler check in ``test_stick.py``
+(``test_newton_euler_with_the_exact_moments``).
 """
 
 import math
@@ -108,6 +113,11 @@ def _contact_point(y, R):
         [math.sin(y[2]) * math.cos(y[3]), -math.cos(y[2]) * math.cos(y[3]), -math.sin(y[3])])
 
 
+def _tanh(cfg):
+    """``cfg`` with the regularised moment law, the one the kernel ``rhs`` and these checks use."""
+    return cfg.replace({"dissipation.sgn": "tanh"})
+
+
 def _ddt(fun, y, dy, h=1e-6):
     return (fun(y + h * dy) - fun(y - h * dy)) / (2 * h)
 
@@ -115,7 +125,7 @@ def _ddt(fun, y, dy, h=1e-6):
 @pytest.fixture(scope="module")
 def states(pseudosteady, nonsteady):
     out = []
-    for cfg in (pseudosteady.replace({"run.t_end": 6.0}), nonsteady.replace({"run.t_end": 6.0})):
+    for cfg in (_tanh(pseudosteady).replace({"run.t_end": 6.0}), _tanh(nonsteady).replace({"run.t_end": 6.0})):
         ds = eulerdisk.simulate(cfg).dataset
         names = ["x1", "y1", "phi", "theta", "psi", "w1", "phi_dot", "theta_dot", "psi_dot", "w1_dot",
                  "dissipated"]
@@ -131,7 +141,7 @@ def test_centre_of_mass_height_is_the_stored_gravity_energy(pseudosteady):
     tolerance 1e-12 of m g R (round-off; measured 1e-16).  Must-fail twin: the centre without the
     bending shape (G = r1, the w1/2 a3 shift lost) is off by m g |w1| cos(theta)/2 ~ 0.04 J =
     1.1e-4 to 2e-4 of m g R."""
-    cfg = pseudosteady.replace({"run.t_end": 1.0})
+    cfg = _tanh(pseudosteady).replace({"run.t_end": 1.0})
     ds = eulerdisk.simulate(cfg).dataset
     p = parameter_vector(cfg)
     mg, R = cfg.mass * cfg.gravity.g, cfg.disk.radius
@@ -215,7 +225,7 @@ def _run_states(cfg, n=5, t_end=3.0):
 def rotary_states(pseudosteady, nonsteady):
     """States of 3 s runs of both paper cases with model.rotary_inertia = true."""
     return [(cfg, y) for base in (pseudosteady, nonsteady)
-            for cfg in [base.replace({"model.rotary_inertia": True})] for y in _run_states(cfg)]
+            for cfg in [_tanh(base).replace({"model.rotary_inertia": True})] for y in _run_states(cfg)]
 
 
 def test_newton_euler_with_rotary_inertia_over_the_thickness(rotary_states):
@@ -247,7 +257,7 @@ def test_euler_twin_rotary_flag_mis_set(rotary_states, states):
 def d3_states(pseudosteady, nonsteady):
     """States of 3 s runs of both paper cases with d3 = 3 N m (every preset has d3 = 0)."""
     return [(cfg, y) for base in (pseudosteady, nonsteady)
-            for cfg in [base.replace({"dissipation.d3": 3.0})] for y in _run_states(cfg)]
+            for cfg in [_tanh(base).replace({"dissipation.d3": 3.0})] for y in _run_states(cfg)]
 
 
 def test_newton_euler_with_d3(d3_states):
@@ -300,7 +310,7 @@ def _model_moment(y, p, cfg):
 def test_angular_momentum_balance_with_the_dissipation_models(pseudosteady, changes):
     """dH_G/dt = (rP - rG) x F + M for the pluggable laws: M = M_const + M_air, or
     M_const + N * (unit rolling moment) with N the normal force of the same state."""
-    cfg = pseudosteady.replace(changes).replace({"run.t_end": 3.0})
+    cfg = _tanh(pseudosteady).replace(changes).replace({"run.t_end": 3.0})
     ds = eulerdisk.simulate(cfg).dataset
     names = ["x1", "y1", "phi", "theta", "psi", "w1", "phi_dot", "theta_dot", "psi_dot", "w1_dot", "dissipated"]
     Y = np.column_stack([ds[n].values for n in names])

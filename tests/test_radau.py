@@ -82,9 +82,10 @@ def test_same_method_as_scipy_radau(pseudosteady):
     and scipy's Radau reach the same accuracy against an rtol 1e-13 DOP853 reference and take
     about the same number of steps.  (Measured: 3718 and 3554 steps, theta errors 4.4e-13 and
     3.8e-13 rad; the step counts differ by the Jacobian's finite differences and by the
-    loop's 200 chunk boundaries.)"""
+    loop's 200 chunk boundaries.)  Both on the regularised moment law (``sgn = "tanh"``): scipy
+    integrates a smooth right-hand side, not the exact law's set-valued one with its events."""
     cfg = pseudosteady.replace({"run.t_end": 0.5, "solver.rtol": 1e-8, "solver.atol": 1e-10, "run.output_dt": 0.5,
-                                "solver.method": "radau"})
+                                "solver.method": "radau", "dissipation.sgn": "tanh"})
     p = parameter_vector(cfg)
     y0 = initial_state(cfg)
 

@@ -224,17 +224,22 @@ def newton_forces(cfg, result):
       heading at phi' as well: ``Omega = omega_b + 2 |phi'|``.  With the noise, 2e-3 to 5e-3 N
       (vertical) and 1e-2 to 1.6e-2 N (horizontal) in the 16 s runs; near theta = 0.01 deg the
       horizontal truncation grows to 8 N;
-    - **the d1 switch**: ``-d1 tanh(theta'/eps) e1`` changes within microseconds when theta'
-      enters the layer |theta'| ~ eps, which no sampling resolves.  A step dM of a couple about e1
+    - **the d1 switch**: the moment about e1 changes within microseconds (``-d1 tanh(theta'/eps)
+      e1`` when theta' enters the layer |theta'| ~ eps) or at once (the exact law's stick and slip
+      events), which no sampling resolves.  A step dM of a couple about e1
       moves only theta and w1 (about e1 the rolling disk's mass matrix couples nothing else:
       ``[[5 m R^2/4, m R/2], [m R/2, m/3]]`` in (theta', w1') from the integrals of
       ``test_modal_mass_of_the_paraboloid``), and G's acceleration, ``R theta'' + w1''/2`` along
       a3, responds by ``dM/(m R) (0.8 - 0.3 cos(omega_b t))``: at most 1.1 dM/(m R).  With the
       Peano kernel, a non-smooth part n(t) of z_G'' costs at most ``(integral|K| + 1) sup|n|``,
       so the term is ``(integral|K| + 1) 1.1 d1 TV / R`` times the a3 component (cos theta
-      vertically, sin theta horizontally), TV the total variation of tanh(theta'/eps) over the
-      window's samples.  It is zero where the moment is constant (88-91% of the samples) and up
-      to 280 N at the launch, where theta' starts at 0.
+      vertically, sin theta horizontally), TV the total variation of the stored moment about e1
+      over d1 (``-moment_e1 / d1``) over the window's samples: tanh(theta'/eps) with the
+      regularised law; with the exact law (the presets') the sticking multiplier while theta'
+      sticks, with a jump from +-d1 at each stick (TV 54 over the 16 s run at rtol 1e-13;
+      tanh(theta'/eps) of the same samples, 0 at a stuck sample whatever the moment, gives 192).
+      It is zero where the moment is constant (90-93% of the samples) and up to 280 N at the
+      launch, where theta' starts at 0.
 
     The moment about e2 acts on -psi' sin(theta) and is assumed not to switch (``psi'`` keeps its
     sign, asserted by the tests); d3 = 0 in the paper's cases.
@@ -285,7 +290,7 @@ def newton_forces(cfg, result):
     trunc_N = _sinusoid_error((wb + phd) * h) * np.max(np.abs(N))
     trunc_H = _sinusoid_error((wb + 2 * phd) * h) * np.max(np.hypot(*Fh))
     # the d1 switch
-    s = np.tanh(ds["theta_dot"].values / cfg.dissipation.sgn_width)
+    s = -ds["moment_e1"].values / cfg.dissipation.d1
     TV = np.convolve(np.abs(np.diff(s)), np.ones(2 * HALF), mode="valid")
     kink = (_peano_l1() + 1) * 1.1 * cfg.dissipation.d1 * TV / R
     kink_N = kink * np.abs(np.cos(th[inner]))
@@ -322,7 +327,7 @@ CASES = ["pseudosteady", "nonsteady", "continued"]
 def test_normal_force_is_newtons_law_and_never_zero(newton, case):
     """The stored normal force against ``m (g + z_G'')`` from the stored positions, at every
     sample with a centred stencil, within the per-sample bound of ``newton_forces``: measured at
-    most 0.08 of it (away from the d1 switches the two agree to 6.5e-5 N during the start-up
+    most 0.2 of it (away from the d1 switches the two agree to 7.1e-5 N during the start-up
     ring and, after 0.5 s, to 1e-6 N (pseudosteady) and 1.6e-5 N (nonsteady), against a bound of
     2e-3 to 5e-3 N).  Contact is never lost: N by Newton's law minus its bound stays above 177 N
     = 0.29 m g (pseudosteady, also continued to 0.01 deg; at t = 12.5 ms) and 38 N = 0.063 m g
@@ -342,8 +347,8 @@ def test_normal_force_is_newtons_law_and_never_zero(newton, case):
 @pytest.mark.parametrize("case", CASES)
 def test_friction_force_is_newtons_law(newton, case):
     """The stored tangential force (Fx, Fy) against ``m (x_G'', y_G'')`` within the per-sample
-    bound: measured at most 0.08 of it (away from the d1 switches 2.4e-5 N and 1.4e-5 N in the
-    16 s runs, 2.3e-2 N near theta = 0.01 deg in the continued one)."""
+    bound: measured at most 0.18 of it (away from the d1 switches 2.8e-5 N and 1.4e-5 N in the
+    16 s runs, 2.1e-2 N near theta = 0.01 deg in the continued one)."""
     _, _, f = newton[case]
     err = np.hypot(*(f["Fh"] - f["Fh_stored"]))
     assert np.max(err / f["tol_H"]) <= 1.0
@@ -354,7 +359,7 @@ def test_newton_twin_bending_mode_without_mass(newton, case):
     """Must-fail twin: Newton's law with the centroid at the disk centre r1, what a model that
     lost the bending mode's inertia in the translational equations (the r1' . (w1 f a3)' term of
     T) would print.  The normal force misses its bound at 92-95% of the samples, by a median of
-    134-369 times it; the friction (16 s runs) at 94-98%, by a median of 17-28 times."""
+    202-730 times it; the friction (16 s runs) at 94-98%, by a median of 40-41 times."""
     _, _, f = newton[case]
     ratio = np.abs(f["N_massless"] - f["N_stored"]) / f["tol_N"]
     assert np.mean(ratio > 1) > 0.9 and np.median(ratio) > 50
@@ -375,13 +380,13 @@ def _friction_growth(t, F, t_skip, T):
 def test_friction_growth_and_ratio_from_newton(newton):
     """The report's 'the friction grows 29x (|F_t|/N passes 1 at 13.8 s)' recomputed from
     Newton's law on the pseudosteady run (t_skip = 0.9 s from the closed-form modal mass,
-    T = 16 s).  The growth of |m (x_G'', y_G'')| is 28.89107 against 28.89110 from the stored
+    T = 16 s).  The growth of |m (x_G'', y_G'')| is 28.89104 against 28.89113 from the stored
     friction on the same samples (the 3 samples at the end without a centred stencil move the
     stored run's 28.898 by 2.3e-4); tolerance the bound's mean over each window over the mean
-    force there, summed: 2.4e-3 (measured 8e-7).  Rounded, 29.  |F_t|/N by Newton's law
+    force there, summed: 2.1e-3 (measured 2.9e-6).  Rounded, 29.  |F_t|/N by Newton's law
     reaches 1 at 13.7865 s and stays above to the end; its bound (tol_H/N + |F_t| tol_N/N^2,
-    2.8e-5 there, against a slope of 0.82 1/s) moves the crossing by less than one sample.
-    Must-fail twin: the bending mode without mass (centroid at r1) gives 28.647, 3.5 tolerances
+    1.3e-5 there, against a slope of 0.85 1/s) moves the crossing by less than one sample.
+    Must-fail twin: the bending mode without mass (centroid at r1) gives 28.647, 4.0 tolerances
     off."""
     cfg, _, f = newton["pseudosteady"]
     t_skip, T = _t_skip(cfg), cfg.run.t_end

@@ -172,11 +172,15 @@ def _simulated_vibration(r):
 
 @pytest.mark.parametrize(("speed", "pitch"), [(1.0, 1.0), (0.5, 1.0), (2.0, 270.0), (0.5, 60.0), (5.0, 100.0)])
 def test_loudest_tone_is_pitch_times_the_simulated_one(result_nc, speed, pitch):
-    """Physical amplitudes (level 0): in each 1.5 s of the run, the WAV's loudest tone (in the same
-    stretch of the sound, simulated times / speed) is pitch x the simulated w1's loudest tone among
-    those that fit in the sound's band, within 1.5 %; over the whole run within 5 % (the forced tone
-    is a chirp: the whole run's peak sits anywhere on its broad top); and the WAV lasts the span /
-    speed (one sample)."""
+    """Physical amplitudes (level 0): in each 1.5 s of the run (three windows tiling 1 s to 5.5 s),
+    the WAV's loudest tone (in the same stretch of the sound, simulated times / speed) is pitch x
+    the simulated w1's loudest tone among those that fit in the sound's band, within 1.5 %; the
+    package's stated loudest tone is the simulated one's (1 %); and the WAV lasts the span / speed
+    (one sample).  The whole run's loudest tone is not compared: the forced tone is a chirp whose
+    6 s spectrum has a broad top, and its argmax is not stable under a time stretch (speed 0.5,
+    pitch 60: the WAV's whole-run peak sits at 2.149 Hz x pitch with the exact moment law and at
+    1.937 Hz x pitch with tanh, where the simulated spectrum, peaked at 2.014 Hz in both, has 0.55
+    and 0.77 of its top, although every window's tone is the same under both laws to 1e-4)."""
     _, r = result_nc
     s = snd.make_sound(r, speed=speed, pitch=pitch, level=0.0)
     assert s.speed == speed and s.pitch == pitch
@@ -192,7 +196,6 @@ def test_loudest_tone_is_pitch_times_the_simulated_one(result_nc, speed, pitch):
         f_wav = _fft_peak(y[(tau >= a / speed) & (tau < b / speed)], s.rate, 0.6 * pitch, top * pitch)
         assert f_wav == pytest.approx(pitch * f_sim, rel=0.015), a
     f_sim = _fft_peak(vib, fs, 0.6, top)
-    assert _fft_peak(y, s.rate, 0.6 * pitch, top * pitch) == pytest.approx(pitch * f_sim, rel=0.05)
     assert s.info["loudest_hz"] == pytest.approx(f_sim, rel=0.01)
 
 

@@ -776,7 +776,12 @@ def predicted_samples(cfg: Config, *, coarse: bool = True, t_limit: float | None
     rigid disk integrated at ``rtol = 1e-6`` with samples far apart (a small fraction of the
     run's own cost); its end time gives the count. The deformable disk's end differs from the
     rigid one's by O(w1/R): the count is within 0.1 % for the presets (tests/test_faults.py).
-    ``t_limit`` stops the pre-run there: a run still going at ``t_limit`` is given the bound.
+    The pre-run uses the regularised moment law (``dissipation.sgn = "tanh"``) whatever the
+    run's: a smooth right-hand side at the loose tolerance (with the exact law at ``rtol =
+    1e-6`` the rigid toy's stick-slip of theta' while sliding underflowed the step at 86.6 s;
+    with tanh it ends at 98.43999 s, the exact run at 98.44002 s). A pre-run that fails
+    predicts nothing: the bound is given. ``t_limit`` stops the pre-run there: a run still
+    going at ``t_limit`` is given the bound.
     """
     dt = cfg.run.output_dt
     t_end = cfg.run.t_end
@@ -785,11 +790,12 @@ def predicted_samples(cfg: Config, *, coarse: bool = True, t_limit: float | None
     if not coarse or horizon <= 0:
         return bound, t_end
     quick = cfg.replace({"solver.rtol": max(cfg.solver.rtol, 1e-6), "solver.atol": max(cfg.solver.atol, 1e-9),
-                         "run.t_end": horizon, "run.output_dt": max(dt, horizon / 200.0)})
+                         "run.t_end": horizon, "run.output_dt": max(dt, horizon / 200.0),
+                         "dissipation.sgn": "tanh"})
     p = parameter_vector(quick)
     y0 = initial_state(quick)
     raw = _run_compiled(quick, y0, p, progress=False, rigid=True)
-    if raw.status == "completed" or raw.t.size == 0:
+    if raw.status in ("completed", "failed") or raw.t.size == 0:
         return bound, t_end
     t_stop = float(raw.t[-1])
     return min(bound, int(math.floor(t_stop / dt + 1e-9)) + 2), t_stop
