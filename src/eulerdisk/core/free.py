@@ -203,9 +203,11 @@ def free_accelerations(yf, p, state, rigid, sx, sy, qdd, info):
     model = int(p[P_DISS_MODEL])
     for k in range(N_INFO):
         info[k] = 0.0
+    exact = p[P_SGN_EXACT] > 0.5
     if state == SLIDING:
-        free_moment_forces(yf, p, Q)
-        if model != 0:
+        if not exact:  # the exact law's moments are exact_sliding's (its d_i are zero here)
+            free_moment_forces(yf, p, Q)
+        if model == 2 or (model != 0 and not exact):
             free_unit_moments(yf, p, G)
         if model == 2:
             ca = air_coefficient_at(yf[4], yf[10], p)
@@ -217,7 +219,7 @@ def free_accelerations(yf, p, state, rigid, sx, sy, qdd, info):
         power += Q[k] * yf[7 + k]
     for k in range(7):
         z0[k] = Q[k] - h[k]
-    if state == SLIDING and p[P_SGN_EXACT] > 0.5:
+    if state == SLIDING and exact:
         exact_sliding(yf, p, n, M, z0, sx, sy, power, qdd, info)
         return
     lu_factor(M, piv, n)
@@ -259,7 +261,7 @@ def free_accelerations(yf, p, state, rigid, sx, sy, qdd, info):
 def exact_sliding(yf, p, n, M, f, sx, sy, power, qdd, info):
     """The sliding equations under the exact moment law (``dissipation.sgn = "exact"``;
     docs/dissipation.md): the accelerations ``q''``, the normal force ``N`` and the sticking
-    moments ``m_S`` from one linear system,
+    moments ``m_S`` of the linear system
 
         [ M      -c    -B_S ] [q'' ]   [ f - sum_slip d_i s_i B_i ]
         [ C_n     0     0   ] [ N  ] = [ -cdq_n                   ]
@@ -268,31 +270,45 @@ def exact_sliding(yf, p, n, M, f, sx, sy, power, qdd, info):
     ``c = C_n^T - mu (s_x C_x + s_y C_y)^T - sum_slip mu_i s_i B_i`` (the friction and the slipping
     components' rolling resistance, per unit normal force), ``f = Q - h`` (damping and the air
     layer in ``Q``), ``B`` the moments' axes over the seven coordinates
-    (``core.stick.free_moment_axes``). ``M`` (full, symmetric) and ``f`` are overwritten. The normal
-    compliance is ``1 / x_N`` of the same matrix with the unit right-hand side in the gap row
-    (the gap acceleration per unit normal force with the sticking components held); ``info`` as
-    :func:`free_accelerations`, with the moments in ``I_MOMENT``."""
+    (``core.stick.free_moment_axes``). Solved by its Schur complement: ``M`` is factored once,
+    ``q'' = M^-1 (f + c N + B_S m_S)``, and ``(N, m_S)`` solve the ``k x k`` system (``k = 1 +``
+    the sticking count) of the constraints' rows ``[C_n; B_S^T]`` on ``M^-1 [c, B_S]``, which keeps
+    the accelerations of the centre's coordinates exact where no force acts on them. ``M`` (full,
+    symmetric) and ``f`` are overwritten. The normal compliance is ``1 / x_N`` of the same system
+    with the unit right-hand side in the gap row (the gap acceleration per unit normal force with
+    the sticking components held): ``1 / (S^-1)_00``; ``info`` as :func:`free_accelerations`, with
+    the moments in ``I_MOMENT``."""
     C = np.empty((3, 7))
-    cdq = np.empty(3)
+    B = np.empty((7, 3))
+    # small vectors in one array: cdq (0:3), r (3:6), om (6:9), d (9:12), mus (12:15), sgn (15:18),
+    # the system's right-hand side (18:22) and its unit one (22:26)
+    v = np.zeros(26)
+    cdq = v[0:3]
+    r = v[3:6]
+    om = v[6:9]
+    d = v[9:12]
+    mus = v[12:15]
+    sgn = v[15:18]
+    rhs_s = v[18:22]
+    unit = v[22:26]
     contact_jacobian(yf, p, C, cdq)
     vx, vy, mu = slip_friction(yf, p, C, sx, sy)
-    B = np.empty((7, 3))
-    r = np.empty(3)
     free_moment_axes(yf, B, r)
-    om = np.empty(3)
     free_omega_components(yf, om)
-    d = np.empty(3)
-    mus = np.empty(3)
     bounds_constants(p, d, mus)
-    c = np.empty(7)
+    # X rows: M^-1 f, M^-1 c, M^-1 B_j (the sticking j, in order)
+    X = np.zeros((5, 7))
     for k in range(7):
-        c[k] = C[2, k] - mu * (sx * C[0, k] + sy * C[1, k])
-    sgn = np.zeros(3)
+        X[1, k] = C[2, k] - mu * (sx * C[0, k] + sy * C[1, k])
+    stick = np.empty(3, dtype=np.int64)
     n_stick = 0
     for i in range(3):
         mode = int(p[P_MOMENT_MODE + i])
         if mode == MODE_STICK:
+            stick[n_stick] = i
             n_stick += 1
+            for k in range(7):
+                X[1 + n_stick, k] = B[k, i]
             continue
         if mode == MODE_SIGN:
             sgn[i] = 1.0 if om[i] > 0.0 else (-1.0 if om[i] < 0.0 else 0.0)
@@ -300,46 +316,50 @@ def exact_sliding(yf, p, n, M, f, sx, sy, power, qdd, info):
             sgn[i] = float(mode)
         for k in range(7):
             f[k] -= d[i] * sgn[i] * B[k, i]
-            c[k] -= mus[i] * sgn[i] * B[k, i]
-    size = n + 1 + n_stick
-    A = np.zeros((11, 11))
-    b = np.zeros(11)
-    for k in range(n):
-        for j in range(n):
-            A[k, j] = M[k, j]
-        A[k, n] = -c[k]
-        A[n, k] = C[2, k]
-        b[k] = f[k]
-    b[n] = -cdq[2]
-    a = 0
-    for i in range(3):
-        if int(p[P_MOMENT_MODE + i]) == MODE_STICK:
-            for k in range(n):
-                A[k, n + 1 + a] = -B[k, i]
-                A[n + 1 + a, k] = B[k, i]
-            b[n + 1 + a] = -r[i]
-            a += 1
-    piv = np.empty(11, dtype=np.int64)
-    ok = lu_factor(A, piv, size)
-    lu_solve(A, piv, b, size)
-    unit = np.zeros(11)
-    unit[n] = 1.0
-    lu_solve(A, piv, unit, size)
+            X[1, k] -= mus[i] * sgn[i] * B[k, i]
     for k in range(7):
-        qdd[k] = b[k] if k < n else 0.0
-    normal = b[n]
+        X[0, k] = f[k]
+    size = 1 + n_stick
+    piv = np.empty(11, dtype=np.int64)
+    ok = lu_factor(M, piv, n)
+    for j in range(size + 1):
+        lu_solve(M, piv, X[j], n)
+        for k in range(n, 7):
+            X[j, k] = 0.0
+    # the Schur system: rows C_n and B_j^T on the columns M^-1 c, M^-1 B_j
+    S = np.empty((4, 4))
+    for a in range(size):
+        t0 = -cdq[2] if a == 0 else -r[stick[a - 1]]
+        for b in range(size):
+            S[a, b] = 0.0
+        for k in range(n):
+            w = C[2, k] if a == 0 else B[k, stick[a - 1]]
+            t0 -= w * X[0, k]
+            for b in range(size):
+                S[a, b] += w * X[1 + b, k]
+        rhs_s[a] = t0
+    ok = lu_factor(S, piv[7:], size) and ok
+    lu_solve(S, piv[7:], rhs_s, size)
+    unit[0] = 1.0
+    lu_solve(S, piv[7:], unit, size)
+    for k in range(7):
+        a = X[0, k]
+        for b in range(size):
+            a += rhs_s[b] * X[1 + b, k]
+        qdd[k] = a if k < n else 0.0
+    normal = rhs_s[0]
     for k in range(N_INFO):
         info[k] = 0.0
     a = 0
     for i in range(3):
         if int(p[P_MOMENT_MODE + i]) == MODE_STICK:
-            m = b[n + 1 + a]
             a += 1
+            m = rhs_s[a]
         else:
             m = -(d[i] + mus[i] * normal) * sgn[i]
         info[I_MOMENT + i] = m
         power += m * om[i]
-    contact_info(info, C, cdq, qdd, normal, 1.0 / unit[n] if ok else 0.0, vx, vy, sx, sy, mu, power)
+    contact_info(info, C, cdq, qdd, normal, 1.0 / unit[0] if ok else 0.0, vx, vy, sx, sy, mu, power)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
