@@ -50,6 +50,7 @@ from eulerdisk.core.layout import (  # noqa: F401 (the slots re-exported)
     P_DISS_MODEL,
     P_FRICTION_LAW,
     P_GAP_ARM,
+    P_MOMENT_MODE,
     P_MU1,
     P_RIGID,
     P_SGN_EXACT,
@@ -65,12 +66,16 @@ from eulerdisk.core.layout import (  # noqa: F401 (the slots re-exported)
 )
 from eulerdisk.core.linalg import _solve_general, _solve_spd, lu_factor, lu_solve  # noqa: F401 (re-exported)
 from eulerdisk.core.stick import (
+    MODE_STICK,
+    N_MAX,
     exact_accelerations,
+    exact_accelerations_into,
     moment_event_values,
     normal_force_affine,
     sliding_omega_components,
     stick_events,
 )
+from eulerdisk.core.stick import N_WORK_ROWS as STICK_WORK_ROWS
 
 N_Y = 11  # 10 states + dissipated energy
 
@@ -201,9 +206,17 @@ def rhs(y, p, rigid, dy):
     if state == FLIGHT:
         rhs_flight(y, p, rigid, dy)
         return
-    work = np.empty((N_WORK_ROWS, 4))
-    ud = work[W_UD]
-    model_power = _accelerations_into(y, p, rigid, ud, work)
+    if p[P_SGN_EXACT] > 0.5:  # the set-valued moments (core.stick), on one work array
+        work = np.empty((STICK_WORK_ROWS + 2, N_MAX))
+        ud = work[STICK_WORK_ROWS, :4]
+        info = work[STICK_WORK_ROWS + 1, :2]
+        exact_accelerations_into(y, p, rigid, ud, work[STICK_WORK_ROWS, 4:7], info, work,
+                                 np.empty(N_MAX, dtype=np.int64))
+        model_power = info[1]
+    else:
+        work = np.empty((N_WORK_ROWS, 4))
+        ud = work[W_UD]
+        model_power = _accelerations_into(y, p, rigid, ud, work)
     R = p[1]
     phi = y[2]
     theta = y[3]
@@ -349,10 +362,13 @@ def probe_moment_events(y, p, rigid, g):
     """The moments' event functions ``g[0:3]`` at the rolling or sliding state ``y`` (the state of
     ``p``; :func:`~eulerdisk.core.stick.moment_event_values`)."""
     if int(p[P_CONTACT_STATE]) == SLIDING:
-        info = np.empty(N_INFO)
-        sliding_info(y, p, rigid, info)
         om = np.empty(3)
         sliding_omega_components(y, om)
+        info = np.zeros(N_INFO)
+        for i in range(3):  # only a sticking component's function needs the solve (its multiplier)
+            if int(p[P_MOMENT_MODE + i]) == MODE_STICK:
+                sliding_info(y, p, rigid, info)
+                break
         moment_event_values(p, om, info[I_MOMENT:I_MOMENT + 3], info[I_NORMAL], g)
     else:
         stick_events(y, p, rigid, g)
@@ -360,6 +376,30 @@ def probe_moment_events(y, p, rigid, g):
 
 #: the interior points of a step where the exact moment law's event functions are probed
 PROBES = (0.25, 0.5, 0.75)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def hermite_probe_crossed(F, y, f, y_new, f_new, hh, p, rigid, g_old, ymid):
+    """Whether a moment's event function crosses zero at one of ``PROBES`` of the DOP853 step
+    ``y -> y_new`` on its cubic Hermite interpolant (the dense output's first three terms, the
+    higher ones zero: built from the states and rates at the step's ends, no evaluation of the
+    right-hand side). ``F`` is overwritten (the full dense output, when needed, rebuilds it)."""
+    n = y.shape[0]
+    for k in range(n):
+        dlt = y_new[k] - y[k]
+        F[0, k] = dlt
+        F[1, k] = hh * f[k] - dlt
+        F[2, k] = 2.0 * dlt - hh * (f_new[k] + f[k])
+        for r in range(3, 7):
+            F[r, k] = 0.0
+    gp = np.empty(3)
+    for x in PROBES:
+        _dense_eval(F, y, x, ymid)
+        probe_moment_events(ymid, p, rigid, gp)
+        for c in range(3):
+            if g_old[6 + c] > 0.0 and gp[c] <= 0.0:
+                return True
+    return False
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -606,11 +646,13 @@ def integrate_chunk(
         for e in range(N_EVENTS):
             if g_old[e] > 0.0 and g_new[e] <= 0.0:
                 crossed = True
-        if p[P_SGN_EXACT] > 0.5 and int(p[P_CONTACT_STATE]) != FLIGHT:
-            crossed = True  # the moments' events are probed inside every step (locate_events)
-        need_dense = crossed
-        if n_out < n_samples_max and (n_out * out_dt) <= t_new:
-            need_dense = True
+        samples = n_out < n_samples_max and (n_out * out_dt) <= t_new
+        if not crossed and p[P_SGN_EXACT] > 0.5 and int(p[P_CONTACT_STATE]) != FLIGHT:
+            # the moments' events are probed inside every step (locate_events), on the dense
+            # output; a step without samples is probed first on its cubic Hermite interpolant
+            # (no evaluation), and only a crossing there brings the dense output
+            crossed = samples or hermite_probe_crossed(F, y, f, y_new, f_new, hh, p, rigid, g_old, ymid)
+        need_dense = crossed or samples
         if need_dense:
             for s in range(3):
                 for k in range(n):

@@ -45,7 +45,7 @@ from eulerdisk.core.layout import (
     P_W_STICK,
     air_coefficient_at,
 )
-from eulerdisk.core.linalg import lu_factor, lu_solve
+from eulerdisk.core.linalg import _solve_spd, lu_factor, lu_solve
 
 MODE_SIGN = 0
 MODE_STICK = 2
@@ -223,8 +223,20 @@ def exact_accelerations_into(y, p, rigid, ud, moment, info, work, piv):
             fr[k] -= d[i] * sgn[i] * B[k, i]
             g[k] -= mu[i] * sgn[i] * B[k, i]
     size = n + n_stick
-    A = work[W_A:W_A + N_MAX]
     b = work[W_RHS]
+    if n_stick == 0 and not rolling:
+        # every component slipping, no rolling resistance: the reduced equations alone, symmetric
+        # positive definite (Cholesky, as the regularised law's solve)
+        _solve_spd(Mr, fr, n, b)
+        for k in range(4):
+            ud[k] = b[k] if k < n else 0.0
+        for i in range(3):
+            moment[i] = -d[i] * sgn[i]
+            power += moment[i] * om[i]
+        info[0] = 0.0
+        info[1] = power
+        return True
+    A = work[W_A:W_A + N_MAX]
     for k in range(size):
         for j in range(size):
             A[k, j] = 0.0
