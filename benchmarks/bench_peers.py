@@ -92,6 +92,7 @@ def base_config(case: Case):
             "dissipation.model": "constant_moment", "dissipation.rolling_mu1": 0.0,
             "dissipation.rolling_mu2": 0.0, "dissipation.rolling_mu3": 0.0,
             "dissipation.d1": 0.0, "dissipation.d2": case.d2, "dissipation.d3": 0.0,
+            "dissipation.sgn": "tanh",  # the peers' moment is the regularised one (peers/common.py)
             "initial.theta0_deg": THETA0_DEG, "run.t_end": case.t_end, "run.output_dt": SAMPLE_DT,
             "run.theta_min_deg": THETA_MIN_DEG,
         })

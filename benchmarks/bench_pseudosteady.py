@@ -1,6 +1,7 @@
 """Benchmark: the package's compiled DOP853 against a naive sympy-lambdify + solve_ivp version.
 
-Runs the ``pseudosteady`` preset (16 s) with both implementations in one process and prints
+Runs the ``pseudosteady`` preset (16 s; with ``dissipation.sgn = "tanh"``, the regularised law the
+naive implementation has, where the preset has the exact law) with both implementations in one process and prints
 a Markdown table of wall time, right-hand-side evaluations, cost per evaluation and the
 error of theta(t_end) and w1(t_end) against a tight-tolerance reference run of the package
 (rtol = 1e-13, atol = 1e-15).  Then the speed-up at matched accuracy, the exact moment law
@@ -270,9 +271,13 @@ def main(argv=None):
         moments_section(cfg, label=label)
         return
 
+    moments_cfg = cfg
+    cfg = cfg.replace({"dissipation.sgn": "tanh"})  # the naive implementation has the regularised law only
     print(
         f"# pseudosteady preset, t_end = {t_end:g} s, output_dt = {cfg.run.output_dt:g} s, "
-        f"DOP853, atol = {ATOL:g} (both implementations)"
+        f"DOP853, atol = {ATOL:g} (both implementations), dissipation.sgn = tanh (width "
+        f"{cfg.dissipation.sgn_width:g} rad/s: the naive implementation has the regularised law only; the "
+        f"preset's exact law is the last section's)"
     )
     print()
     worst = naive.check_same_equations(cfg)
@@ -373,9 +378,9 @@ def main(argv=None):
         )
     print()
 
-    moments_section(cfg)
+    moments_section(moments_cfg)
 
-    # fresh process, CLI
+    # fresh process, CLI (the preset as it is: the exact moment law)
     exe = Path(sys.executable).parent / "eulerdisk"
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [str(exe), "run", "pseudosteady", "--out", str(Path(tmp) / "out"), "--force", "--quiet"]

@@ -19,8 +19,8 @@ process's and its workers') is printed with it, in cores.
 
     python benchmarks/bench_sweep.py | tee benchmarks/SWEEP_RESULTS.md
     python benchmarks/bench_sweep.py --quick      # 40 cases of 4 s
-    python benchmarks/bench_sweep.py --sgn exact  # the exact moment law (issue 12: >= 1500 cases/min)
-    python benchmarks/bench_sweep.py --sgn exact --rtol 1e-6 --atol 1e-8
+    python benchmarks/bench_sweep.py --sgn tanh   # the regularised moment law (the presets' before)
+    python benchmarks/bench_sweep.py --rtol 1e-6 --atol 1e-8
 """
 
 from __future__ import annotations
@@ -117,8 +117,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="40 cases of 4 s")
     ap.add_argument("--repeats", type=int, default=2, help="runs per worker count (order 1, 2, 2, 1, ...)")
-    ap.add_argument("--sgn", choices=("tanh", "exact"), default="tanh",
-                    help="dissipation.sgn of every case (default tanh, the preset's)")
+    ap.add_argument("--sgn", choices=("tanh", "exact"), default="exact",
+                    help="dissipation.sgn of every case (default exact, the preset's)")
     ap.add_argument("--rtol", type=float, default=None, help="solver.rtol of every case (default: the preset's)")
     ap.add_argument("--atol", type=float, default=None, help="solver.atol of every case (default: the preset's)")
     args = ap.parse_args()

@@ -125,6 +125,29 @@ def test_energy_budget_closes_and_splits(short_run):
         assert np.all(p >= 0)
 
 
+def test_dissipated_power_of_the_exact_law_is_the_stored_moments(short_run):
+    """Under the exact moment law (the preset's) ``P_i = d_i |omega . e_i|``: at every slipping
+    sample the power the analysis computes from the state equals ``-m_i omega_i`` with the moment
+    the solver stored (``moment_e1``, ``moment_e2``), to 1e-12 of it (round-off); at a sticking
+    sample it is 0 to round-off of the stuck rate (d1 x 1e-13 rad/s).  A smoothed sign in the
+    analysis (the algebraic law's x / sqrt(x^2 + eps^2), what it used for every law but tanh)
+    misses the first by eps^2 / (2 theta'^2) relative, 1e-4 where theta' is 1e-3 rad/s."""
+    assert short_run.config.dissipation.sgn == "exact"
+    ds = short_run.dataset
+    P = sp.dissipation_powers(short_run)
+    om = {"d1": ds["theta_dot"].values, "d2": -ds["psi_dot"].values * np.sin(ds["theta"].values)}
+    for k, i in (("d1", 1), ("d2", 2)):
+        state = ds[f"moment_state_e{i}"].values
+        slip = state == 1
+        assert slip.sum() > 100
+        stored = -ds[f"moment_e{i}"].values * om[k]
+        assert np.allclose(P[k][slip], stored[slip], rtol=1e-12, atol=0)
+        stuck = state == 2
+        if stuck.any():
+            assert np.max(P[k][stuck]) <= short_run.config.dissipation.d1 * 1e-13
+    assert (ds["moment_state_e1"].values == 2).sum() > 10  # theta' sticks in this run
+
+
 def test_quasi_static_w1_matches_the_steady_state(short_run):
     from eulerdisk.analysis.linear import steady_state
 

@@ -164,8 +164,9 @@ FIELDS: dict[str, tuple[str, str, Any, str]] = {
     "dissipation.beta": ("kg/s", ">= 0", _NONNEG, "structural damping of the bending mode, Q_w1 = -beta w1'"),
     "dissipation.sgn": ("", "one of tanh, algebraic, exact", lambda v, c: v in ("tanh", "algebraic", "exact"),
                         "treatment of sgn in the dissipative moment (exact: the set-valued law, each component "
-                        "sticking or slipping; docs/dissipation.md)"),
-    "dissipation.sgn_width": ("rad/s", "> 0", _POS, "regularisation width eps of sgn"),
+                        "sticking or slipping; tanh, algebraic: smoothed over sgn_width, for comparison; "
+                        "docs/dissipation.md)"),
+    "dissipation.sgn_width": ("rad/s", "> 0", _POS, "regularisation width eps of sgn (tanh, algebraic)"),
     "dissipation.model": ("", "one of constant_moment, rolling_resistance, air",
                           lambda v, c: v in ("constant_moment", "rolling_resistance", "air"),
                           "extra dissipation law on top of the constant moments d_i (docs: dissipation models)"),

@@ -542,6 +542,8 @@ class EnergyBudget:
 
 
 def _sgn(x: np.ndarray, eps: float, mode: str) -> np.ndarray:
+    if mode == "exact":  # d_i sgn(x) x = d_i |x|: zero while the component sticks (x = 0)
+        return np.sign(x)
     if mode == "tanh":
         return np.tanh(x / eps)
     return x / np.sqrt(x * x + eps * eps)
@@ -552,7 +554,8 @@ def dissipation_powers(result) -> dict[str, np.ndarray]:
 
     ``P_i = d_i sgn(omega . e_i) (omega . e_i)`` with ``omega . e_1 = theta'``,
     ``omega . e_2 = -psi' sin theta``, ``omega . e_3 = phi' + psi' cos theta`` and the run's
-    regularised ``sgn``; ``P_beta = beta w1'^2``.
+    ``sgn`` (the exact law's: ``P_i = d_i |omega . e_i|``, zero while the component sticks; the
+    regularised ones with their width); ``P_beta = beta w1'^2``.
     """
     ds = result.dataset
     s = result.config.dissipation

@@ -157,6 +157,14 @@ def slip_friction(yf, p, C, sx, sy):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def normal_friction_column(C, mu, sx, sy, out):
+    """``out = C_n^T - mu (s_x C_x + s_y C_y)^T`` (7): the generalised force of a unit normal force
+    with its Coulomb friction against the slip direction ``(sx, sy)`` (``C`` the contact Jacobian)."""
+    for k in range(7):
+        out[k] = C[2, k] - mu * (sx * C[0, k] + sy * C[1, k])
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def contact_info(info, C, cdq, qdd, normal, compliance, vx, vy, sx, sy, mu, power):
     """Fill the sliding entries of ``info`` (:func:`free_accelerations`): the normal force and
     compliance, the slip velocity and direction, ``mu``, the powers and ``a_P = C_t q'' + Cdot_t``."""
@@ -233,9 +241,9 @@ def free_accelerations(yf, p, state, rigid, sx, sy, qdd, info):
         return
     contact_jacobian(yf, p, C, cdq)
     vx, vy, mu = slip_friction(yf, p, C, sx, sy)
-    for k in range(7):
-        z1[k] = C[2, k] - mu * (sx * C[0, k] + sy * C[1, k])
-        if model == 1:
+    normal_friction_column(C, mu, sx, sy, z1)
+    if model == 1:
+        for k in range(7):
             for i in range(3):
                 z1[k] += p[P_MU1 + i] * G[k, i]
     rr_power = 0.0  # the rolling resistance's power per unit normal force
@@ -298,8 +306,7 @@ def exact_sliding(yf, p, n, M, f, sx, sy, power, qdd, info):
     bounds_constants(p, d, mus)
     # X rows: M^-1 f, M^-1 c, M^-1 B_j (the sticking j, in order)
     X = np.zeros((5, 7))
-    for k in range(7):
-        X[1, k] = C[2, k] - mu * (sx * C[0, k] + sy * C[1, k])
+    normal_friction_column(C, mu, sx, sy, X[1])
     stick = np.empty(3, dtype=np.int64)
     n_stick = 0
     for i in range(3):
