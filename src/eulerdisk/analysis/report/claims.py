@@ -151,15 +151,25 @@ def two_frequencies_in_w1(runs: dict[str, Any], a: Analysis) -> Claim:
     c.add("efold_beta_predicted_s", 1 / a.sigma_beta if a.sigma_beta > 0 else float("nan"), "s",
           "1/sigma_beta predicted from beta alone")
     # what keeps the natural component alive after the start-up: bursts of the natural-band envelope,
-    # compared with the moments theta' comes closest to zero (its maxima; theta' < 0 as the disk falls)
+    # compared with the moments the moment about e1 changes quickly (the exact law's stick and slip
+    # events; with a regularised law, where theta' comes closest to zero)
     from scipy.signal import find_peaks
 
     eps = r.config.dissipation.sgn_width
-    td = r.dataset["theta_dot"].values
+    exact = r.config.dissipation.sgn == "exact"
+    ds = r.dataset
+    td = ds["theta_dot"].values
     after = t >= a.t_skip
-    i_stick, _ = find_peaks(np.where(after, td, -np.inf), distance=max(1, int(0.05 * sp.sample_rate(t))))
-    i_stick = i_stick[td[i_stick] > -10 * eps]  # the maxima that come within 10 eps of zero
-    i_burst, _ = find_peaks(np.where(after, env_n, 0.0), distance=max(1, int(0.05 * sp.sample_rate(t))),
+    spacing = max(1, int(0.05 * sp.sample_rate(t)))
+    if exact:  # the moment about e1 changes at its stick and slip events
+        ev_t = ds["moment_event_time"].values[ds["moment_event_component"].values == 1] \
+            if "moment_event_time" in ds else np.empty(0)
+        ev_t = ev_t[ev_t >= a.t_skip]
+        i_stick = np.clip(np.searchsorted(t, ev_t), 0, t.size - 1)
+    else:  # the regularised sgn turns where theta' comes closest to zero (its maxima; theta' < 0 as it falls)
+        i_stick, _ = find_peaks(np.where(after, td, -np.inf), distance=spacing)
+        i_stick = i_stick[td[i_stick] > -10 * eps]  # the maxima that come within 10 eps of zero
+    i_burst, _ = find_peaks(np.where(after, env_n, 0.0), distance=spacing,
                             prominence=float(np.median(env_n[after])) if after.any() else None)
     lags = []
     for ib in i_burst:
@@ -167,12 +177,20 @@ def two_frequencies_in_w1(runs: dict[str, Any], a: Analysis) -> Claim:
         if prev.size:
             lags.append(t[ib] - t[prev[-1]])
     c.add("n_natural_bursts", int(i_burst.size), "", f"bursts of the natural-band envelope after {a.t_skip:g} s")
-    c.add("n_theta_dot_maxima", int(i_stick.size), "", "maxima of theta' within 10 eps of zero, same span")
+    if exact:
+        c.add("n_moment_events_e1", int(i_stick.size), "", "stick and slip events of the moment about e1, same span")
+        stuck = ds["moment_state_e1"].values[after] == 2
+        c.add("theta_dot_stuck_fraction", float(np.mean(stuck)) if stuck.size else None, "1",
+              "fraction of the span's samples with theta' sticking")
+    else:
+        c.add("n_theta_dot_maxima", int(i_stick.size), "", "maxima of theta' within 10 eps of zero, same span")
     c.add("n_forced_periods", int(a.forced["pseudosteady"][0].size), "", "forced periods in the same span (claim 3)")
     c.add("burst_lag_median_s", float(np.median(lags)) if lags else None, "s",
-          "median time from a theta' maximum to the next burst")
-    c.add("theta_dot_max_over_eps", float(np.median(td[i_stick]) / eps) if i_stick.size else None, "1",
-          "median theta' at its maxima / sgn width eps")
+          "median time from a theta' maximum to the next burst" if not exact
+          else "median time from a stick or slip event of the moment about e1 to the next burst")
+    if not exact:
+        c.add("theta_dot_max_over_eps", float(np.median(td[i_stick]) / eps) if i_stick.size else None, "1",
+              "median theta' at its maxima / sgn width eps")
     c.conditions = [
         ("(a) natural peak, contrast >= 10, within 2 % of linearised",
          dev is not None and con_n >= 10 and abs(dev) <= 0.02),
@@ -182,19 +200,29 @@ def two_frequencies_in_w1(runs: dict[str, Any], a: Analysis) -> Claim:
     ]
     c.verdict = verdict_from(c.conditions)
     ratio_tau = tau_nod1 / tau_paper if tau_paper > 0 else float("nan")
+    if exact:
+        kicks = (f"bursts against {fmt(c.metrics['n_moment_events_e1'].value)} stick and slip events of the "
+                 f"moment about e1 (theta' sticks at {fmt(100 * c.metrics['theta_dot_stuck_fraction'].value)} % "
+                 f"of the samples) and {fmt(c.metrics['n_forced_periods'].value)} forced periods, each "
+                 f"{fmt(c.metrics['burst_lag_median_s'].value)} s (median) after such an event: there the "
+                 f"moment about e1 jumps from +-d1 to its sticking multiplier (a stick) or starts to turn from "
+                 f"the bound (a slip), kicking the bending mode (the exact dry-friction law, "
+                 f"dissipation.sgn = exact).")
+    else:
+        kicks = (f"bursts against {fmt(c.metrics['n_theta_dot_maxima'].value)} maxima of theta' within 10 eps of "
+                 f"zero and {fmt(c.metrics['n_forced_periods'].value)} forced periods, each "
+                 f"{fmt(c.metrics['burst_lag_median_s'].value)} s (median) after theta' comes closest to zero, "
+                 f"where it peaks at {fmt(c.metrics['theta_dot_max_over_eps'].value)} eps: there the "
+                 f"regularised sgn of the d1 moment leaves +-1 and the moment changes quickly, kicking the "
+                 f"bending mode. How much of this depends on the sgn width "
+                 f"eps = {fmt(eps)} rad/s is not tested here.")
     c.finding = (f"Both frequencies are there: the natural one at {fmt(f_nat)} Hz ({fmt(100 * dev)} % from the "
                  f"linearised {fmt(fn)} Hz), {fmt(amp)} times the forced amplitude. The ringing started by w1(0) = 0 "
                  f"falls to 1/e in {fmt(tau_paper)} s; with d1 = 0 it takes {fmt(tau_nod1)} s, close to 1/sigma_beta = "
                  f"{fmt(1 / a.sigma_beta)} s from beta alone. So in this model the bending mode is damped mainly by "
                  f"the dissipative moment d1 sgn(theta') ({fmt(ratio_tau)} x faster), not by beta, which the paper "
                  f"names. A weak natural component persists all run, in {fmt(c.metrics['n_natural_bursts'].value)} "
-                 f"bursts against {fmt(c.metrics['n_theta_dot_maxima'].value)} maxima of theta' within 10 eps of zero "
-                 f"and {fmt(c.metrics['n_forced_periods'].value)} forced periods, each "
-                 f"{fmt(c.metrics['burst_lag_median_s'].value)} s (median) after theta' comes closest to zero, where "
-                 f"it peaks at {fmt(c.metrics['theta_dot_max_over_eps'].value)} eps: there the "
-                 f"regularised sgn of the d1 moment leaves +-1 and the moment changes quickly, kicking the bending "
-                 f"mode. How much of this depends on the sgn width "
-                 f"eps = {fmt(eps)} rad/s is not tested here.")
+                 + kicks)
     c.figures = ["c2_spectrum", "c2_zoom"]
     c.key_metrics = ("f_nat_spectrum_Hz", "f_nat_linear_Hz", "natural_over_forced_amplitude")
     return c
