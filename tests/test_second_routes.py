@@ -73,8 +73,9 @@ def test_stored_energies_twin(runs, case, mistake):
 
 
 def _dissipated_power(ds, cfg, d=None):
-    """-M . omega + beta w1'^2 with M = -sum d_i sgn(omega . e_i) e_i (eq. 11, the package's
-    tanh treatment of sgn), omega from omega~ = A' A^T of the stored angles, e_1, e_2, e_3 the
+    """-M . omega + beta w1'^2 with M = -sum d_i sgn(omega . e_i) e_i (eq. 11, sgn as tanh(x / eps):
+    for the exact law, the presets', the same where |omega . e_i| >> eps, and 0 where a component
+    sticks with its rate 0), omega from omega~ = A' A^T of the stored angles, e_1, e_2, e_3 the
     frame after the first Euler rotation (docs/model.md sec. 5)."""
     s = dataset_state(ds)
     A, dA = rotation_and_rate(s["phi"], s["theta"], s["psi"], s["phi_dot"], s["theta_dot"], s["psi_dot"])

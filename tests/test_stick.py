@@ -392,7 +392,7 @@ def test_sliding_solve_with_slipping_moments_is_the_saturated_tanh(pseudosteady,
     extra = {"dissipation.model": model, "dissipation.rolling_mu1": 1e-3, "dissipation.rolling_mu2": 2e-3,
              "dissipation.rolling_mu3": 5e-4} if model == "rolling_resistance" else {}
     base = pseudosteady.replace({"contact.model": "coulomb", "contact.mu": 0.3, **extra})
-    q_tanh = CT_with(parameter_vector(base.replace({"dissipation.sgn_width": 1e-12})))
+    q_tanh = CT_with(parameter_vector(base.replace({"dissipation.sgn": "tanh", "dissipation.sgn_width": 1e-12})))
     q_exact = CT_with(parameter_vector(_exact(base)))
     rng = np.random.default_rng(11)
     for _ in range(6):
@@ -575,7 +575,7 @@ def test_quasi_static_reduction_with_the_exact_law_while_sliding(pseudosteady):
     either law): the two must agree to 1e-6 of it."""
     base = pseudosteady.replace({**SLIDE, "solver.method": "quasistatic"})
     a = eulerdisk.simulate(_exact(base))
-    b = eulerdisk.simulate(base)
+    b = eulerdisk.simulate(base.replace({"dissipation.sgn": "tanh"}))
     assert a.summary["method"] == b.summary["method"] == "quasistatic"
     da, db = a.dataset, b.dataset
     state = da["contact_state"].values
