@@ -280,8 +280,9 @@ def exact_sliding(yf, p, n, M, f, sx, sy, power, qdd, info):
     layer in ``Q``), ``B`` the moments' axes over the seven coordinates
     (``core.stick.free_moment_axes``). Solved by its Schur complement: ``M`` is factored once,
     ``q'' = M^-1 (f + c N + B_S m_S)``, and ``(N, m_S)`` solve the ``k x k`` system (``k = 1 +``
-    the sticking count) of the constraints' rows ``[C_n; B_S^T]`` on ``M^-1 [c, B_S]``, which keeps
-    the accelerations of the centre's coordinates exact where no force acts on them. ``M`` (full,
+    the sticking count) of the constraints' rows ``[C_n; B_S^T]`` on ``M^-1 [c, B_S]`` (cheaper than
+    one LU of the whole saddle-point matrix: 1.10 against 1.32 us per sliding evaluation with every
+    component slipping, a one-off timing on the toy). ``M`` (full,
     symmetric) and ``f`` are overwritten. The normal compliance is ``1 / x_N`` of the same system
     with the unit right-hand side in the gap row (the gap acceleration per unit normal force with
     the sticking components held): ``1 / (S^-1)_00``; ``info`` as :func:`free_accelerations`, with
