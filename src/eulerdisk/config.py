@@ -81,6 +81,7 @@ class Dissipation:
     air_viscosity: float = 1.81e-5
     air_kinematic_viscosity: float = 1.50e-5
     air_boundary_layer: bool = False
+    modal_damping: float | None = None
 
 
 @dataclass(frozen=True)
@@ -120,6 +121,9 @@ class Solver:
 class Model:
     rigid: bool = False
     rotary_inertia: bool = False
+    basis: str = "paraboloid"
+    modes: str = ""
+    n_modes: int | None = None
 
 
 @dataclass(frozen=True)
@@ -184,6 +188,10 @@ FIELDS: dict[str, tuple[str, str, Any, str]] = {
                                             "kinematic viscosity of the air (boundary-layer option)"),
     "dissipation.air_boundary_layer": ("", "true or false", lambda v, c: True,
                                        "model air: Bildsten's (2002) boundary-layer correction"),
+    "dissipation.modal_damping": ("1", ">= 0 (or absent); only with model.basis = free-plate",
+                                  lambda v, c: v is None or (v >= 0 and c.model.basis == "free-plate"),
+                                  "damping ratio zeta of every free-plate mode, Q_k = -2 zeta omega_k m_k q_k' "
+                                  "(absent: the paraboloid's beta / (2 sqrt(K m/3)))"),
     "initial.mode": ("", "one of pseudosteady, axis", lambda v, c: v in ("pseudosteady", "axis"),
                      "pseudosteady (Sec. III.A) or rotation about the axis P-centre (Sec. III.B)"),
     "initial.theta0_deg": ("deg", "in (0, 90)", lambda v, c: 0 < v < 90, "initial inclination"),
@@ -222,6 +230,17 @@ FIELDS: dict[str, tuple[str, str, Any, str]] = {
     "model.rigid": ("", "true or false", lambda v, c: True, "freeze w1 = 0 (rigid disk)"),
     "model.rotary_inertia": ("", "true or false", lambda v, c: True,
                              "keep the m c^2/24 |a3'|^2 term of T (docs/model.md sec. 3)"),
+    "model.basis": ("", "one of paraboloid, free-plate", lambda v, c: v in ("paraboloid", "free-plate"),
+                    "bending shapes: the paper's paraboloid w1, or the free circular plate's modes with the rim "
+                    "free to bend (docs/modes.md)"),
+    "model.modes": ("", "pairs n,s (n <= 12; not 0,0 or 1,0), e.g. \"2,0 0,1 3,0\"; only with "
+                    "model.basis = free-plate", lambda v, c: _modes_ok(v, c),
+                    "the free-plate modes kept, by nodal diameters n and nodal circles s"),
+    "model.n_modes": ("", "an integer in [1, 30] (or absent); only with model.basis = free-plate and "
+                      "without model.modes", lambda v, c: v is None or (1 <= v <= 30 and c.model.basis == "free-plate"
+                                                                          and not c.model.modes),
+                      "the lowest n_modes free-plate modes (absent with free-plate and no model.modes: 4, "
+                      "the modes up to (1,1))"),
     "contact.model": ("", "one of rolling, coulomb", lambda v, c: v in ("rolling", "coulomb"),
                       "rolling: ideal rolling, bilateral (the paper's model); coulomb: unilateral contact with "
                       "Coulomb friction, which can slip, lift off and land (docs/contact.md)"),
@@ -320,6 +339,38 @@ def _scale_problem(cfg: Config) -> str | None:
     return None
 
 
+def parse_modes(text: str) -> list[tuple[int, int]]:
+    """``model.modes``: ``"2,0 0,1 3,0"`` (or ``;``-separated) -> ``[(2, 0), (0, 1), (3, 0)]``;
+    ValueError naming the offending item otherwise."""
+    out: list[tuple[int, int]] = []
+    for item in text.replace(";", " ").split():
+        parts = item.split(",")
+        if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+            raise ValueError(f"{item!r} is not a pair n,s of integers >= 0")
+        n, s = int(parts[0]), int(parts[1])
+        if (n, s) in ((0, 0), (1, 0)):
+            raise ValueError(f"({n},{s}) is a rigid-body motion of the free plate, not an elastic mode")
+        if n > 12:
+            raise ValueError(f"({n},{s}): n <= 12 nodal diameters are searched")
+        if (n, s) in out:
+            raise ValueError(f"({n},{s}) is listed twice")
+        out.append((n, s))
+    return out
+
+
+def _modes_ok(v: str, c) -> bool:
+    """``model.modes``: '' or pairs the basis can find (``basis.parse_modes``), with free-plate."""
+    if not v:
+        return True
+    if c.model.basis != "free-plate":
+        return False
+    try:
+        parse_modes(v)
+    except ValueError:
+        return False
+    return True
+
+
 def _field_type(section: str, name: str) -> Any:
     for f in dataclasses.fields(SECTIONS[section]):
         if f.name == name:
@@ -337,6 +388,22 @@ def _coerce(key: str, value: Any) -> Any:
         if isinstance(value, str) and value.lower() in ("true", "false"):
             return value.lower() == "true"
         raise ConfigError(key, f"{_show(value)} is not a boolean; allowed: true or false")
+    if ftype == "str" and key == "model.modes" and isinstance(value, (list, tuple)):
+        if not all(isinstance(v, str) for v in value):
+            raise ConfigError(key, f"{_show(value)} is not a list of strings; allowed: {rng}")
+        return " ".join(v.strip() for v in value)
+    if ftype == "int | None":
+        if value is None or (isinstance(value, str) and value.lower() in ("none", "null", "")):
+            return None
+        if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+            raise ConfigError(key, f"{_show(value)} is not an integer; allowed: {rng}")
+        try:
+            f = float(value)
+        except (ValueError, OverflowError):
+            raise ConfigError(key, f"{_show(value)} is not an integer; allowed: {rng}") from None
+        if not math.isfinite(f) or f != int(f):
+            raise ConfigError(key, f"{_show(value)} is not an integer; allowed: {rng}")
+        return int(f)
     if ftype == "str":
         if not isinstance(value, str):
             raise ConfigError(key, f"{_show(value)} is not a string; allowed: {rng}")
@@ -596,7 +663,7 @@ def _toml_value(v: Any) -> str:
     if isinstance(v, float):
         return repr(v)
     if isinstance(v, int):
-        return repr(float(v))
+        return repr(v)
     return _toml_string(str(v))
 
 

@@ -829,6 +829,16 @@ def simulate(config: Config, *, progress: bool = False):
     old = None
     if progress and signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    if config.model.basis == "free-plate":
+        from eulerdisk.modal import simulate_free_plate
+
+        y0 = initial_state(config.replace({"model.rigid": True}))
+        with compile_notice(enabled=progress):
+            try:
+                return simulate_free_plate(config, y0, _Progress(config.run.t_end, progress))
+            finally:
+                if old is not None:
+                    signal.signal(signal.SIGINT, old)
     with compile_notice(enabled=progress):
         try:
             raw = integrate(config, progress=progress)

@@ -330,8 +330,14 @@ FIGURE_NAMES = {
 
 
 def figure_names(cfg) -> tuple[str, ...]:
-    """The names (file stems) of the figures :func:`write_figures` draws for a run of ``cfg``."""
-    return FIGURE_NAMES[paper_axes(cfg)]
+    """The names (file stems) of the figures :func:`write_figures` draws for a run of ``cfg``
+    (``model.basis = "free-plate"``: the rim deflection at P in place of ``w1``, and the modal
+    coordinates' figure ``modes``)."""
+    names = FIGURE_NAMES[paper_axes(cfg)]
+    if cfg.model.basis == "free-plate":
+        names = tuple({"w1": "rim_deflection", "w1_over_R": "rim_deflection_over_R"}.get(n, n) for n in names)
+        names += ("modes",)
+    return names
 
 
 def write_figures(result, folder: str | Path) -> list[Path]:
@@ -378,16 +384,25 @@ def write_figures(result, folder: str | Path) -> list[Path]:
         _save(fig, p)
         out.append(p)
 
-    w1, psd = ds["w1"].values, ds["psi_dot"].values
+    modal = "w1" not in ds
+    bend = ds["rim_deflection"].values if modal else ds["w1"].values
+    psd = ds["psi_dot"].values
     ft, nf = ds["friction_force"].values, ds["normal_force"].values
+    if paper and modal:
+        line("rim_deflection_over_R", bend / R, "W/R", "Rim deflection at the contact point (free-plate modes)")
+    elif modal:
+        f, u = si_scale(bend, "m")
+        line("rim_deflection", bend * f, f"W ({u})", "Rim deflection at the contact point (free-plate modes)")
     if paper:
-        line("w1_over_R", w1 / R, "w1/R", "Bending amplitude (paper Fig. 3)")
+        if not modal:
+            line("w1_over_R", bend / R, "w1/R", "Bending amplitude (paper Fig. 3)")
         line("psi_dot_over_k", psd / k, "ψ'/k", "Spin rate (paper Fig. 4)")
         line("friction_force", ft / scale_f, "|F_t|/(E R c)", "Friction force magnitude (paper Fig. 5)")
         line("normal_force", nf / scale_f, "N/(E R c)", "Normal force (paper Fig. 6)")
     else:
-        f, u = si_scale(w1, "m")
-        line("w1", w1 * f, f"w1 ({u})", "Bending amplitude")
+        if not modal:
+            f, u = si_scale(bend, "m")
+            line("w1", bend * f, f"w1 ({u})", "Bending amplitude")
         line("psi_dot", psd, "ψ' (rad/s)", "Spin rate")
         line("friction_force", ft, "|F_t| (N)", "Friction force magnitude")
         line("normal_force", nf, "N (N)", "Normal force")
@@ -428,4 +443,33 @@ def write_figures(result, folder: str | Path) -> list[Path]:
     p = folder / "energy.png"
     _save(fig, p)
     out.append(p)
+    if modal:
+        fig = modes_figure(ds, cfg)
+        p = folder / "modes.png"
+        _save(fig, p)
+        out.append(p)
     return out
+
+
+def modes_figure(ds, cfg):
+    """The modal coordinates of a free-plate run, one panel per ``(n, s)`` (its cos and sin members
+    together), against t."""
+    names = [v for v in ds.variables if v.startswith("q_") and not v.endswith("_dot")]
+    groups: dict[str, list[str]] = {}
+    for v in names:
+        groups.setdefault(v.rsplit("_", 1)[0], []).append(v)
+    n = max(len(groups), 1)
+    fig, axes = new_figure(n, 1, figsize=(7.0, 1.6 + 1.3 * n), sharex=True, squeeze=False)
+    t = ds["t"].values
+    for ax, (label, members) in zip(axes[:, 0], groups.items()):
+        for v in members:
+            y = ds[v].values
+            f, u = si_scale(y, "m")
+            plot_envelope(ax, t, y * f, lw=0.5, label=v.rsplit("_", 1)[1])
+        n_s = label[2:].replace("_", ",")
+        ax.set_ylabel(f"({n_s}) ({u})", fontsize=8)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[0, 0].set_title("Modal coordinates (rim value of each shape = 1)", fontsize=10)
+    return fig

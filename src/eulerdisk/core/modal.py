@@ -1,0 +1,575 @@
+"""Several bending modes in a floating frame, rolling on a deformed rim (docs/modes.md).
+
+The compiled kernel of ``model.basis = "free-plate"`` (and of the paraboloid written the same way,
+the check against the symbolic route). The midsurface point at body polar coordinates ``(r, a)`` is
+at ``r1 + r (cos(a) a1 + sin(a) a2) + w a3``, ``w = sum_j q_j phi_j(r, a)``; each shape ``phi_j``
+enters through the numbers of one row of ``shapes`` (:data:`SHAPE_COLUMNS`): its rim function
+``rim * cos(n a)`` (``member = 0``) or ``rim * sin(n a)`` (``member = 1``), its mean ``S_j = rho h int
+phi_j dA``, modal mass ``m_j = rho h int phi_j^2 dA``, stiffness ``K_j`` and damping coefficient
+``c_j``. The basis is taken mass-orthogonal (``rho h int phi_i phi_j dA = m_j delta_ij``) with zero
+tilt integrals (``rho h int phi_j x dA = 0``): the free plate's modes (``plate.shape_integrals``) and
+the paraboloid alone are. The kinetic and potential energies are then, exactly for that placement,
+
+    T = m/2 |r1'|^2 + 1/2 [I_t (theta'^2 + phi'^2 sin^2 theta) + I3 (psi' + phi' cos theta)^2]
+        + 1/2 sum_j m_j q_j'^2 + r1' . (s a3)',       I_t = I1 + mu,  mu = sum_j m_j q_j^2,  s = sum_j S_j q_j
+    V = m g z1 + g s cos(theta) + 1/2 sum_j K_j q_j^2
+
+(``mu`` is the shapes' own contribution to the transverse inertia, ``s a3`` the shift of the centre of
+mass), so that the equations are assembled from a handful of sums over the basis: ``O(k^2)`` for
+``k`` shapes (the reduced mass matrix), no symbolic expansion per shape.
+
+The contact (first order in the deflection, docs/modes.md): with ``alpha_P = -pi/2 - psi`` the body
+angle of the undeformed rim's lowest point, ``W = sum_j q_j rim_j c_j(alpha_P)`` the rim deflection
+there and ``W_a`` its derivative along the rim, the deformed rim's lowest point is shifted by
+``delta = -W_a cos(theta) / (R sin(theta))`` along the rim tangent ``e1``; its offset from the centre
+and the rolling condition (the velocity of the material point there is zero) are
+
+    rho = R e_P + W a3 - W_a cot(theta) e1,        r1' = rho x omega - W' a3,   W' = sum_j rim_j c_j q_j'
+
+whose vertical component is exactly the derivative of the gap ``z1 - R sin(theta) + W cos(theta)``: the
+holonomic constraint is kept to round-off by ``z1 = R sin(theta) - W cos(theta)``. The reduced
+equations (Kane's: the unreduced Lagrange equations projected on the independent rates ``u = (phi',
+theta', psi', q')``) carry the contact force as a multiplier that does no work, so the energy is
+conserved when nothing dissipates, whatever the order of the contact's approximation.
+
+Integrator state ``y = [x1, y1, phi, theta, psi, q_0..q_{k-1}, phi', theta', psi', q_0'.., dissipated]``
+(for the paraboloid, ``k = 1``, the rolling state of ``core.integrate``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from eulerdisk.core import _dop853_tables as _dop
+from eulerdisk.core._sgn import sgn_treated
+from eulerdisk.core.linalg import _solve_spd
+
+#: the parameter vector ``pm``
+PM_M, PM_R, PM_G, PM_I1, PM_I3, PM_D1, PM_D2, PM_D3, PM_EPS, PM_SGN = range(10)
+N_PM = 10
+#: the columns of ``shapes`` (one row per shape)
+SHAPE_N, SHAPE_MEMBER, SHAPE_RIM, SHAPE_MEAN, SHAPE_MASS, SHAPE_STIFFNESS, SHAPE_DAMPING = range(7)
+SHAPE_COLUMNS = ("n", "member", "rim", "mean", "mass", "stiffness", "damping")
+#: entries of ``info``
+I_FORCE = 0  # contact force F (3 entries) [N]: the table's force on the disk
+I_POWER = 3  # dissipated power of the moments and the damping [W] (<= 0)
+I_W = 4  # rim deflection at P [m]
+I_WA = 5  # its slope along the rim, d W / d alpha [m/rad]
+I_SHIFT = 6  # the contact point's shift along the rim, R delta [m]
+I_SECOND = 7  # the neglected second-order gap term, W_a^2 cos^2 / (2 R sin theta) [m]
+N_INFO = 8
+
+# run status
+RUNNING, COMPLETED, THETA_MIN, CONTACT_LOST, FAILED = 0, 1, 2, 3, 5
+
+
+def n_state(k: int) -> int:
+    """Length of the integrator state for ``k`` shapes."""
+    return 9 + 2 * k
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _cross(a, b, out):
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def rim_sums(psi, q, qd, shapes):
+    """``(W, W_a, W_aa, W', W_a')``: the rim deflection at ``alpha_P = -pi/2 - psi``, its first and
+    second derivatives along the rim, and the material rates of the first two."""
+    alpha = -0.5 * math.pi - psi
+    W = 0.0
+    Wa = 0.0
+    Waa = 0.0
+    Wd = 0.0
+    Wad = 0.0
+    for j in range(shapes.shape[0]):
+        r = shapes[j, SHAPE_RIM]
+        if r == 0.0:
+            continue
+        n = shapes[j, SHAPE_N]
+        cn = math.cos(n * alpha)
+        sn = math.sin(n * alpha)
+        if shapes[j, SHAPE_MEMBER] < 0.5:
+            c, c1 = cn, -n * sn
+        else:
+            c, c1 = sn, n * cn
+        W += r * c * q[j]
+        Wa += r * c1 * q[j]
+        Waa += -n * n * r * c * q[j]
+        Wd += r * c * qd[j]
+        Wad += r * c1 * qd[j]
+    return W, Wa, Waa, Wd, Wad
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def rim_coefficient(psi, shape_row):
+    """``rim_j c_j(alpha_P)``: shape ``j``'s deflection at P per unit coordinate."""
+    alpha = -0.5 * math.pi - psi
+    n = shape_row[SHAPE_N]
+    if shape_row[SHAPE_MEMBER] < 0.5:
+        return shape_row[SHAPE_RIM] * math.cos(n * alpha)
+    return shape_row[SHAPE_RIM] * math.sin(n * alpha)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def accelerations(y, pm, shapes, ud, info):
+    """The reduced equations at the state ``y``: ``ud`` = ``u' = (phi'', theta'', psi'', q'')``,
+    ``info`` (:data:`N_INFO`): the contact force, the dissipated power, the rim deflection at P."""
+    k = shapes.shape[0]
+    nu = 3 + k
+    m = pm[PM_M]
+    R = pm[PM_R]
+    g = pm[PM_G]
+    I1 = pm[PM_I1]
+    I3 = pm[PM_I3]
+    eps = pm[PM_EPS]
+    sgn_mode = int(pm[PM_SGN])
+    phi = y[2]
+    th = y[3]
+    psi = y[4]
+    q = y[5:5 + k]
+    fd = y[5 + k]
+    td = y[6 + k]
+    pd = y[7 + k]
+    qd = y[8 + k:8 + 2 * k]
+    cph = math.cos(phi)
+    sph = math.sin(phi)
+    cth = math.cos(th)
+    sth = math.sin(th)
+    cot = cth / sth
+    Z = np.array((0.0, 0.0, 1.0))
+    e1 = np.array((cph, sph, 0.0))
+    e2 = np.array((-sph, cph, 0.0))
+    a3 = np.array((sph * sth, -cph * sth, cth))
+    eP = np.array((sph * cth, -cph * cth, -sth))
+    W, Wa, Waa, Wd, Wad = rim_sums(psi, q, qd, shapes)
+    dW = Wd - pd * Wa
+    dWa = Wad - pd * Waa
+    rho = np.empty(3)
+    om = np.empty(3)
+    a3d = np.empty(3)
+    rhod = np.empty(3)
+    omd0 = np.empty(3)
+    for i in range(3):
+        rho[i] = R * eP[i] + W * a3[i] - Wa * cot * e1[i]
+        om[i] = fd * Z[i] + td * e1[i] + pd * a3[i]
+        a3d[i] = fd * sth * e1[i] + td * eP[i]
+    for i in range(3):
+        ePd = fd * cth * e1[i] - td * a3[i]
+        rhod[i] = (R * ePd + dW * a3[i] + W * a3d[i] - dWa * cot * e1[i] + Wa * td / (sth * sth) * e1[i]
+                   - Wa * cot * fd * e2[i])
+        omd0[i] = td * fd * e2[i] + pd * a3d[i]
+    # velocity map v1 = Bv u and the velocity-dependent part of the centre's acceleration
+    Bv = np.empty((3, nu))
+    tmp = np.empty(3)
+    _cross(rho, Z, tmp)
+    Bv[:, 0] = tmp
+    _cross(rho, e1, tmp)
+    Bv[:, 1] = tmp
+    _cross(rho, a3, tmp)
+    Bv[:, 2] = tmp
+    for j in range(k):
+        cj = rim_coefficient(psi, shapes[j])
+        for i in range(3):
+            Bv[i, 3 + j] = -cj * a3[i]
+    a10 = np.empty(3)
+    _cross(rho, omd0, a10)
+    _cross(om, rhod, tmp)
+    for i in range(3):
+        a10[i] += -tmp[i] + pd * Wad * a3[i] - Wd * a3d[i]
+    # the shapes' sums
+    s = 0.0
+    sd = 0.0
+    mu = 0.0
+    mud = 0.0
+    for j in range(k):
+        s += shapes[j, SHAPE_MEAN] * q[j]
+        sd += shapes[j, SHAPE_MEAN] * qd[j]
+        mu += shapes[j, SHAPE_MASS] * q[j] * q[j]
+        mud += 2.0 * shapes[j, SHAPE_MASS] * q[j] * qd[j]
+    It = I1 + mu
+    a3dd0 = np.empty(3)
+    for i in range(3):
+        a3dd0[i] = 2.0 * fd * td * cth * e1[i] + fd * fd * sth * e2[i] - td * td * a3[i]
+    # translation: E_tr = m a1 + s'' a3 + 2 s' a3' + s a3'' + m g Z = F (linear part L_tr, constant c_tr)
+    L_tr = np.zeros((3, nu))
+    c_tr = np.empty(3)
+    for i in range(3):
+        for c in range(nu):
+            L_tr[i, c] = m * Bv[i, c]
+        for j in range(k):
+            L_tr[i, 3 + j] += shapes[j, SHAPE_MEAN] * a3[i]
+        L_tr[i, 0] += s * sth * e1[i]
+        L_tr[i, 1] += s * eP[i]
+        c_tr[i] = m * a10[i] + 2.0 * sd * a3d[i] + s * a3dd0[i] + m * g * Z[i]
+    # dissipative moments
+    sg1 = sgn_treated(td, eps, sgn_mode)
+    sg2 = sgn_treated(-pd * sth, eps, sgn_mode)
+    sg3 = sgn_treated(fd + pd * cth, eps, sgn_mode)
+    Q_phi = -pm[PM_D3] * sg3
+    Q_theta = -pm[PM_D1] * sg1
+    Q_psi = pm[PM_D2] * sth * sg2 - pm[PM_D3] * cth * sg3
+    # the reduced system K u' = f: Bv^T E_tr + the angles' and the shapes' own equations
+    K = np.zeros((nu, nu))
+    f = np.zeros(nu)
+    for r in range(nu):
+        for c in range(nu):
+            acc = 0.0
+            for i in range(3):
+                acc += Bv[i, r] * L_tr[i, c]
+            K[r, c] = acc
+        acc = 0.0
+        for i in range(3):
+            acc += Bv[i, r] * c_tr[i]
+        f[r] = -acc
+    Om3 = pd + fd * cth
+    # s (a1 + g Z) . a3_phi, a3_phi = sin(theta) e1; s (a1 + g Z) . a3_theta, a3_theta = e_P
+    b_phi = 0.0
+    b_theta = 0.0
+    for i in range(3):
+        b_phi += sth * e1[i] * a10[i]
+        b_theta += eP[i] * (a10[i] + g * Z[i])
+    for c in range(nu):
+        lp = 0.0
+        lt = 0.0
+        for i in range(3):
+            lp += sth * e1[i] * Bv[i, c]
+            lt += eP[i] * Bv[i, c]
+        K[0, c] += s * lp
+        K[1, c] += s * lt
+    # E_phi = mu' phi' s^2 + I_t (phi'' s^2 + 2 phi' theta' s c) + I3 (Om3' c - Om3 theta' s) + ...
+    K[0, 0] += It * sth * sth + I3 * cth * cth
+    K[0, 2] += I3 * cth
+    f[0] -= (mud * fd * sth * sth + 2.0 * It * fd * td * sth * cth + I3 * (-fd * td * sth * cth - Om3 * td * sth)
+             + s * b_phi - Q_phi)
+    # E_theta = mu' theta' + I_t theta'' - I_t phi'^2 s c + I3 Om3 phi' s + s (a1 + g Z) . e_P - Q_theta
+    K[1, 1] += It
+    f[1] -= mud * td - It * fd * fd * sth * cth + I3 * Om3 * fd * sth + s * b_theta - Q_theta
+    # E_psi = I3 Om3' - Q_psi
+    K[2, 2] += I3
+    K[2, 0] += I3 * cth
+    f[2] -= -I3 * fd * td * sth - Q_psi
+    # E_j = m_j q_j'' + S_j a1 . a3 - m_j q_j |omega_perp|^2 + K_j q_j + g S_j cos(theta) + c_j q_j'
+    wperp2 = td * td + fd * fd * sth * sth
+    power = Q_phi * fd + Q_theta * td + Q_psi * pd
+    for j in range(k):
+        S = shapes[j, SHAPE_MEAN]
+        mj = shapes[j, SHAPE_MASS]
+        r = 3 + j
+        K[r, r] += mj
+        acc = 0.0
+        for i in range(3):
+            acc += a3[i] * a10[i]
+        for c in range(nu):
+            lc = 0.0
+            for i in range(3):
+                lc += a3[i] * Bv[i, c]
+            K[r, c] += S * lc
+        cj = shapes[j, SHAPE_DAMPING]
+        f[r] -= (S * acc - mj * q[j] * wperp2 + shapes[j, SHAPE_STIFFNESS] * q[j] + g * S * cth + cj * qd[j])
+        power -= cj * qd[j] * qd[j]
+    # K is symmetric (B^T M B of the quadratic T): its upper triangle to the Cholesky solve
+    _solve_spd(K, f, nu, ud)
+    for i in range(3):
+        acc = c_tr[i]
+        for c in range(nu):
+            acc += L_tr[i, c] * ud[c]
+        info[I_FORCE + i] = acc
+    info[I_POWER] = power
+    info[I_W] = W
+    info[I_WA] = Wa
+    info[I_SHIFT] = -Wa * cot
+    info[I_SECOND] = Wa * Wa * cth * cth / (2.0 * R * sth)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def centre_velocity(y, pm, shapes):
+    """``(x1', y1', z1')`` from the rolling condition ``r1' = rho x omega - W' a3``."""
+    k = shapes.shape[0]
+    R = pm[PM_R]
+    phi = y[2]
+    th = y[3]
+    psi = y[4]
+    fd = y[5 + k]
+    td = y[6 + k]
+    pd = y[7 + k]
+    cph = math.cos(phi)
+    sph = math.sin(phi)
+    cth = math.cos(th)
+    sth = math.sin(th)
+    W, Wa, _, Wd, _ = rim_sums(psi, y[5:5 + k], y[8 + k:8 + 2 * k], shapes)
+    cot = cth / sth
+    rho = np.empty(3)
+    om = np.empty(3)
+    for i, (e1i, a3i, ePi, Zi) in enumerate(((cph, sph * sth, sph * cth, 0.0), (sph, -cph * sth, -cph * cth, 0.0),
+                                               (0.0, cth, -sth, 1.0))):
+        rho[i] = R * ePi + W * a3i - Wa * cot * e1i
+        om[i] = fd * Zi + td * e1i + pd * a3i
+    v = np.empty(3)
+    _cross(rho, om, v)
+    v[0] -= Wd * sph * sth
+    v[1] -= -Wd * cph * sth
+    v[2] -= Wd * cth
+    return v[0], v[1], v[2]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def rhs(y, pm, shapes, dy, info):
+    """``dy = y'`` (``info`` as :func:`accelerations`)."""
+    k = shapes.shape[0]
+    nu = 3 + k
+    ud = np.empty(nu)
+    accelerations(y, pm, shapes, ud, info)
+    vx, vy, _ = centre_velocity(y, pm, shapes)
+    dy[0] = vx
+    dy[1] = vy
+    for j in range(nu):
+        dy[2 + j] = y[5 + k + j]
+        dy[5 + k + j] = ud[j]
+    dy[8 + 2 * k] = -info[I_POWER]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def energy(y, pm, shapes):
+    """``(T, V)`` [J] at the state ``y`` (``V`` with gravity from ``z1 = 0`` at the table)."""
+    k = shapes.shape[0]
+    m = pm[PM_M]
+    R = pm[PM_R]
+    g = pm[PM_G]
+    th = y[3]
+    phi = y[2]
+    q = y[5:5 + k]
+    fd = y[5 + k]
+    td = y[6 + k]
+    pd = y[7 + k]
+    qd = y[8 + k:8 + 2 * k]
+    cth = math.cos(th)
+    sth = math.sin(th)
+    cph = math.cos(phi)
+    sph = math.sin(phi)
+    W, _, _, _, _ = rim_sums(y[4], q, qd, shapes)
+    vx, vy, vz = centre_velocity(y, pm, shapes)
+    s = 0.0
+    sd = 0.0
+    mu = 0.0
+    Tq = 0.0
+    Vq = 0.0
+    for j in range(k):
+        s += shapes[j, SHAPE_MEAN] * q[j]
+        sd += shapes[j, SHAPE_MEAN] * qd[j]
+        mu += shapes[j, SHAPE_MASS] * q[j] * q[j]
+        Tq += 0.5 * shapes[j, SHAPE_MASS] * qd[j] * qd[j]
+        Vq += 0.5 * shapes[j, SHAPE_STIFFNESS] * q[j] * q[j]
+    a3 = (sph * sth, -cph * sth, cth)
+    a3d = (fd * sth * cph + td * sph * cth, fd * sth * sph - td * cph * cth, -td * sth)
+    coupling = 0.0
+    for i, v in enumerate((vx, vy, vz)):
+        coupling += v * (sd * a3[i] + s * a3d[i])
+    It = pm[PM_I1] + mu
+    Om3 = pd + fd * cth
+    T = (0.5 * m * (vx * vx + vy * vy + vz * vz) + 0.5 * (It * (td * td + fd * fd * sth * sth) + pm[PM_I3] * Om3 * Om3)
+         + Tq + coupling)
+    z1 = R * sth - W * cth
+    V = m * g * z1 + g * s * cth + Vq
+    return T, V
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _dense(F, y_old, x, out):
+    n = y_old.shape[0]
+    for c in range(n):
+        out[c] = 0.0
+    nF = F.shape[0]
+    for i in range(nF):
+        row = nF - 1 - i
+        for c in range(n):
+            out[c] += F[row, c]
+        if i % 2 == 0:
+            for c in range(n):
+                out[c] *= x
+        else:
+            for c in range(n):
+                out[c] *= 1.0 - x
+    for c in range(n):
+        out[c] += y_old[c]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _event_values(y, info, k, theta_min, g_ev):
+    g_ev[0] = y[3] - theta_min
+    g_ev[1] = info[I_FORCE + 2]  # the normal force
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol, h_max, theta_min,
+                    out_dt, out_t, out_y, n_out, counters, A, B, E3, E5, D, A_EXTRA):
+    """DOP853 (the tables of ``core._dop853_tables``, the step-size control of ``core.integrate``)
+    from ``(t, y, f)`` to ``t_stop``, an event (theta reaches ``theta_min``: ``THETA_MIN``; the
+    normal force reaches 0: ``CONTACT_LOST``, located on the dense output by bisection) or
+    ``max_steps`` steps; samples on the grid ``k out_dt`` into ``out_t, out_y`` from ``n_out``.
+    Returns ``(status, t, h, n_out)``; ``counters`` = [rhs evaluations, accepted, rejected]."""
+    n = y.shape[0]
+    k = shapes.shape[0]
+    n_st = 12
+    Kst = np.zeros((16, n))
+    y_new = np.empty(n)
+    f_new = np.empty(n)
+    ytmp = np.empty(n)
+    scale = np.empty(n)
+    F = np.empty((7, n))
+    info = np.empty(N_INFO)
+    ftmp = np.empty(n)
+    g_old = np.empty(2)
+    g_new = np.empty(2)
+    rhs(y, pm, shapes, ftmp, info)
+    _event_values(y, info, k, theta_min, g_old)
+    steps = 0
+    while steps < max_steps:
+        if t >= t_stop:
+            return (RUNNING if t < t_end else COMPLETED), t, h, n_out
+        h_min = 10.0 * (np.nextafter(t, np.inf) - t)
+        if h > h_max:
+            h = h_max
+        accepted = False
+        h_next = h
+        t_new = t
+        hh = h
+        while not accepted:
+            if h < h_min:
+                return FAILED, t, h, n_out
+            t_new = t + h
+            if t_new >= t_stop:
+                t_new = t_stop
+            hh = t_new - t
+            for c in range(n):
+                Kst[0, c] = f[c]
+            for s in range(1, n_st):
+                for c in range(n):
+                    acc = 0.0
+                    for j in range(s):
+                        acc += A[s, j] * Kst[j, c]
+                    ytmp[c] = y[c] + hh * acc
+                rhs(ytmp, pm, shapes, Kst[s], info)
+            for c in range(n):
+                acc = 0.0
+                for j in range(n_st):
+                    acc += B[j] * Kst[j, c]
+                y_new[c] = y[c] + hh * acc
+            rhs(y_new, pm, shapes, f_new, info)
+            for c in range(n):
+                Kst[n_st, c] = f_new[c]
+            counters[0] += n_st
+            finite = True
+            for c in range(n):
+                scale[c] = atol + max(abs(y[c]), abs(y_new[c])) * rtol
+                if not math.isfinite(y_new[c]):
+                    finite = False
+            if finite:
+                e5 = 0.0
+                e3 = 0.0
+                for c in range(n):
+                    a5 = 0.0
+                    a3 = 0.0
+                    for j in range(n_st + 1):
+                        a5 += E5[j] * Kst[j, c]
+                        a3 += E3[j] * Kst[j, c]
+                    e5 += (a5 / scale[c]) ** 2
+                    e3 += (a3 / scale[c]) ** 2
+                err = 0.0 if (e5 == 0.0 and e3 == 0.0) else hh * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            else:
+                err = np.inf
+            if err < 1.0:
+                factor = 10.0 if err == 0.0 else min(10.0, 0.9 * err ** (-0.125))
+                accepted = True
+                h_next = hh * factor
+            else:
+                h = hh * (max(0.2, 0.9 * err ** (-0.125)) if math.isfinite(err) else 0.1)
+                counters[2] += 1
+        steps += 1
+        counters[1] += 1
+        _event_values(y_new, info, k, theta_min, g_new)
+        crossed = (g_old[0] > 0.0 and g_new[0] <= 0.0) or (g_old[1] > 0.0 and g_new[1] <= 0.0)
+        samples = n_out < out_t.shape[0] and n_out * out_dt <= t_new
+        if crossed or samples:
+            for s in range(3):
+                for c in range(n):
+                    acc = 0.0
+                    for j in range(n_st + 1 + s):
+                        acc += A_EXTRA[s, j] * Kst[j, c]
+                    ytmp[c] = y[c] + hh * acc
+                rhs(ytmp, pm, shapes, Kst[n_st + 1 + s], info)
+            counters[0] += 3
+            for c in range(n):
+                dlt = y_new[c] - y[c]
+                F[0, c] = dlt
+                F[1, c] = hh * f[c] - dlt
+                F[2, c] = 2.0 * dlt - hh * (f_new[c] + f[c])
+            for r in range(4):
+                for c in range(n):
+                    acc = 0.0
+                    for j in range(16):
+                        acc += D[r, j] * Kst[j, c]
+                    F[3 + r, c] = hh * acc
+        t_event = np.inf
+        status = RUNNING
+        if crossed:
+            # the earliest crossing, by bisection of each event function on the dense output
+            for e in range(2):
+                if not (g_old[e] > 0.0 and g_new[e] <= 0.0):
+                    continue
+                lo = 0.0
+                hi = 1.0
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    _dense(F, y, mid, ytmp)
+                    rhs(ytmp, pm, shapes, ftmp, info)
+                    counters[0] += 1
+                    val = ytmp[3] - theta_min if e == 0 else info[I_FORCE + 2]
+                    if val > 0.0:
+                        lo = mid
+                    else:
+                        hi = mid
+                te = t + hi * hh
+                if te < t_event:
+                    t_event = te
+                    status = THETA_MIN if e == 0 else CONTACT_LOST
+        t_lim = min(t_new, t_event)
+        while n_out < out_t.shape[0] and n_out * out_dt <= t_lim:
+            ts = n_out * out_dt
+            _dense(F, y, (ts - t) / hh, out_y[n_out])
+            out_t[n_out] = ts
+            n_out += 1
+        if status != RUNNING:
+            _dense(F, y, (t_event - t) / hh, ytmp)
+            for c in range(n):
+                y[c] = ytmp[c]
+            rhs(y, pm, shapes, f, info)
+            counters[0] += 1
+            if n_out < out_t.shape[0]:
+                out_t[n_out] = t_event
+                for c in range(n):
+                    out_y[n_out, c] = y[c]
+                n_out += 1
+            return status, t_event, h_next, n_out
+        for c in range(n):
+            y[c] = y_new[c]
+            f[c] = f_new[c]
+        g_old[0] = g_new[0]
+        g_old[1] = g_new[1]
+        t = t_new
+        h = h_next
+        if t >= t_end:
+            return COMPLETED, t, h, n_out
+    return RUNNING, t, h, n_out
+
+
+#: the DOP853 tables as the loop takes them
+TABLES = (np.ascontiguousarray(_dop.A[: _dop.N_STAGES, : _dop.N_STAGES]), np.ascontiguousarray(_dop.B),
+          np.ascontiguousarray(_dop.E3), np.ascontiguousarray(_dop.E5), np.ascontiguousarray(_dop.D),
+          np.ascontiguousarray(_dop.A_EXTRA))

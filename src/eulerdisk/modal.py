@@ -1,0 +1,305 @@
+"""The run with several bending modes, the rim free to bend (``model.basis = "free-plate"``).
+
+The floating-frame kernel (``core.modal``) driven chunk by chunk, sampled on the output grid, and
+its samples turned into a :class:`~eulerdisk.Result` (the variables of the paraboloid's run where
+they mean the same, and one variable per modal coordinate, the rim deflection at the contact point,
+its slope, the contact point's shift and the strain energy per mode). docs/modes.md.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from eulerdisk._version import __version__
+from eulerdisk.assumptions import model_warnings
+from eulerdisk.basis import Basis, build_basis, kernel_parameters
+from eulerdisk.config import Config, ConfigError
+from eulerdisk.core import modal as KM
+from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result
+
+STATUS = {KM.COMPLETED: "completed", KM.THETA_MIN: "theta_min", KM.CONTACT_LOST: "contact_lost",
+          KM.FAILED: "failed"}
+
+#: the variables of a free-plate run beyond the paraboloid's (name pattern -> units, long name)
+MODAL_VARIABLES: dict[str, tuple[str, str]] = {
+    "rim_deflection": ("m", "deflection of the rim at the contact point P along the disk's normal, W = sum_k q_k "
+                            "phi_k(R, alpha_P)"),
+    "rim_slope": ("m/rad", "slope of the rim deflection along the rim at P, dW/dalpha"),
+    "contact_shift": ("m", "shift of the deformed rim's lowest point from P along the rim tangent, R delta = "
+                           "-W_a cot(theta) (first order)"),
+    "neglected_gap_term": ("m", "the second-order gap term the first-order contact leaves out, W_a^2 cos^2(theta) "
+                                "/ (2 R sin(theta)): small against |rim_deflection| where the model holds"),
+}
+
+
+def _initial_state(cfg: Config, basis: Basis, y0: np.ndarray) -> np.ndarray:
+    """The kernel's state at t = 0 from the rigid disk's ``y0`` (``simulation.initial_state``)."""
+    k = basis.k
+    y = np.zeros(KM.n_state(k))
+    y[:5] = y0[:5]
+    y[5 + k:8 + k] = y0[6:9]
+    if basis.kind == "paraboloid":
+        y[5] = cfg.initial.w1
+        y[8 + k] = cfg.initial.w1_dot
+    return y
+
+
+def check_supported(cfg: Config) -> None:
+    """The free-plate run's scope: ConfigError naming the first field outside it."""
+    if cfg.model.basis != "free-plate":
+        return
+    if cfg.contact.model != "rolling":
+        raise ConfigError("contact.model", f"{cfg.contact.model!r} is not built for model.basis = free-plate; "
+                                           f"allowed: rolling (its lift-off ends the run, status contact_lost)")
+    if cfg.dissipation.sgn not in ("tanh", "algebraic"):
+        raise ConfigError("dissipation.sgn", f"{cfg.dissipation.sgn!r} (the set-valued law) is not built for "
+                                             f"model.basis = free-plate; allowed: tanh, algebraic")
+    if cfg.dissipation.model != "constant_moment":
+        raise ConfigError("dissipation.model", f"{cfg.dissipation.model!r} is not built for model.basis = "
+                                               f"free-plate; allowed: constant_moment")
+    if cfg.model.rigid:
+        raise ConfigError("model.rigid", "true contradicts model.basis = free-plate; allowed: false "
+                                         "(the rigid disk is model.basis = paraboloid with model.rigid = true)")
+    if cfg.solver.method not in ("auto", "dop853"):
+        raise ConfigError("solver.method", f"{cfg.solver.method!r} is not built for model.basis = free-plate; "
+                                           f"allowed: auto, dop853")
+    if not 0.0 <= cfg.disk.poisson_ratio < 0.5:
+        raise ConfigError("disk.poisson_ratio", f"{cfg.disk.poisson_ratio!r} with model.basis = free-plate; "
+                                                f"allowed: in [0, 0.5)")
+    if cfg.initial.w1 != 0 or cfg.initial.w1_dot != 0:
+        raise ConfigError("initial.w1", "the paraboloid's initial bending is not a free-plate coordinate; "
+                                        "allowed: 0 with model.basis = free-plate (the modes start at rest)")
+
+
+def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None):
+    """Integrate from the rigid disk's initial state ``y0`` (``simulation.initial_state``; the modes
+    start at rest); returns ``(t, Y, status, message, counters, wall_s)``: what was computed, also on
+    Ctrl-C (status ``interrupted``). ``progress_bar``: an object with ``update(t)`` and ``close()``."""
+    pm = kernel_parameters(cfg)
+    shapes = np.ascontiguousarray(basis.shapes)
+    y = _initial_state(cfg, basis, y0)
+    f = np.empty_like(y)
+    info = np.empty(KM.N_INFO)
+    KM.rhs(y, pm, shapes, f, info)
+    if not info[KM.I_FORCE + 2] > 0:
+        raise ConfigError("initial", f"the normal force at t = 0 is {info[KM.I_FORCE + 2]:.6g} N; allowed: > 0 "
+                                     f"(the rolling contact cannot start)")
+    t_end = cfg.run.t_end
+    dt = cfg.run.output_dt
+    n_total = int(math.floor(t_end / dt + 1e-9)) + 2
+    out_t = np.empty(n_total)
+    out_y = np.empty((n_total, y.size))
+    counters = np.zeros(3, dtype=np.int64)
+    counters[0] = 1
+    h = 1e-5
+    t = 0.0
+    n_out = 0
+    theta_min = math.radians(cfg.run.theta_min_deg)
+    h_max = cfg.solver.max_step or np.inf
+    bar = progress_bar if progress_bar is not None else _NoProgress()
+    wall0 = time.perf_counter()
+    status, message = "failed", ""
+    n_chunks = 200
+    try:
+        for i in range(1, n_chunks + 1):
+            t_stop = t_end * i / n_chunks if i < n_chunks else t_end
+            code, t, h, n_out = KM.integrate_chunk(t, y, f, h, t_end, t_stop, 10**9, pm, shapes, cfg.solver.rtol,
+                                                   cfg.solver.atol, h_max, theta_min, dt, out_t, out_y, n_out,
+                                                   counters, *KM.TABLES)
+            bar.update(t)
+            if code != KM.RUNNING and code != KM.COMPLETED:
+                status = STATUS[code]
+                break
+            if code == KM.COMPLETED:
+                status = "completed"
+                break
+        else:
+            status = "completed"
+    except KeyboardInterrupt:
+        status = "interrupted"
+        message = f"interrupted at t = {t:.6g} s"
+    finally:
+        bar.close()
+    wall = time.perf_counter() - wall0
+    if status == "theta_min":
+        message = f"theta fell to run.theta_min_deg = {cfg.run.theta_min_deg:g} deg at t = {t:.6g} s"
+    elif status == "contact_lost":
+        message = f"the normal force reached 0 at t = {t:.6g} s: the disk lifts off (the run ends there)"
+    elif status == "failed":
+        message = f"the step size underflowed at t = {t:.6g} s"
+    return out_t[:n_out].copy(), out_y[:n_out].copy(), status, message, counters, wall
+
+
+def outputs(cfg: Config, basis: Basis, Y: np.ndarray) -> dict[str, np.ndarray]:
+    """The derived variables at each sample (forces, energies, rim quantities)."""
+    pm = kernel_parameters(cfg)
+    shapes = np.ascontiguousarray(basis.shapes)
+    k = basis.k
+    n = Y.shape[0]
+    info = np.empty(KM.N_INFO)
+    ud = np.empty(3 + k)
+    F = np.empty((n, 3))
+    rim = np.empty((n, 4))
+    V1 = np.empty((n, 3))
+    TV = np.empty((n, 2))
+    for i in range(n):
+        y = np.ascontiguousarray(Y[i])
+        KM.accelerations(y, pm, shapes, ud, info)
+        F[i] = info[KM.I_FORCE:KM.I_FORCE + 3]
+        rim[i] = info[KM.I_W], info[KM.I_WA], info[KM.I_SHIFT], info[KM.I_SECOND]
+        V1[i] = KM.centre_velocity(y, pm, shapes)
+        TV[i] = KM.energy(y, pm, shapes)
+    R = cfg.disk.radius
+    phi, theta = Y[:, 2], Y[:, 3]
+    q = Y[:, 5:5 + k]
+    strain = 0.5 * shapes[:, KM.SHAPE_STIFFNESS] * q**2
+    elastic = strain.sum(axis=1)
+    z1 = R * np.sin(theta) - rim[:, 0] * np.cos(theta)
+    # the contact point: the deformed rim's lowest point, r1 + rho (core.modal)
+    e1 = np.column_stack([np.cos(phi), np.sin(phi)])
+    eP = np.column_stack([np.sin(phi) * np.cos(theta), -np.cos(phi) * np.cos(theta)])
+    a3 = np.column_stack([np.sin(phi) * np.sin(theta), -np.cos(phi) * np.sin(theta)])
+    contact = Y[:, 0:2] + R * eP + rim[:, 0:1] * a3 + rim[:, 2:3] * e1
+    Ft = np.hypot(F[:, 0], F[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(F[:, 2] > 0, Ft / F[:, 2], np.inf)
+    return {"F": F, "rim": rim, "v1": V1, "kinetic": TV[:, 0], "potential": TV[:, 1], "elastic": elastic,
+            "strain": strain, "z1": z1, "contact": contact, "friction": Ft, "ratio": ratio}
+
+
+class _NoProgress:
+    def update(self, t: float) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def simulate_free_plate(cfg: Config, y0: np.ndarray, progress_bar=None) -> Result:
+    """The run of ``model.basis = "free-plate"`` from the rigid disk's initial state ``y0``: a
+    :class:`~eulerdisk.Result` (see the module). ``eulerdisk.simulate`` calls it."""
+    check_supported(cfg)
+    basis = build_basis(cfg)
+    t, Y, status, message, counters, wall = integrate_modal(cfg, basis, y0, progress_bar)
+    return result_from_samples(cfg, basis, t, Y, status, message, counters, wall)
+
+
+def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counters, wall) -> Result:
+    """The Result of the samples ``(t, Y)`` of :func:`integrate_modal`."""
+    k = basis.k
+    out = outputs(cfg, basis, Y)
+    cols: dict[str, Column] = {}
+
+    def put(name, values, units=None, long_name=None):
+        u, ln = VARIABLES.get(name, MODAL_VARIABLES.get(name, (units, long_name)))
+        attrs = {"units": units or u, "long_name": long_name or ln}
+        cols[name] = Column(("t",), np.asarray(values, dtype=float), attrs)
+
+    put("x1", Y[:, 0])
+    put("y1", Y[:, 1])
+    put("z1", out["z1"])
+    for j, name in enumerate(("phi", "theta", "psi")):
+        put(name, Y[:, 2 + j])
+        put(name + "_dot", Y[:, 5 + k + j])
+    for c, name in enumerate(("x1_dot", "y1_dot", "z1_dot")):
+        put(name, out["v1"][:, c])
+    for j, name in enumerate(basis.names):
+        mode = basis.modes[j] if basis.modes else None
+        what = (f"modal coordinate of the free-plate mode ({mode.n},{mode.s}), {name.rsplit('_', 1)[1]} member "
+                f"(shape normalised to 1 at the rim), {mode.frequency_hz:.6g} Hz as a free plate") if mode else None
+        put(name, Y[:, 5 + j], "m", what)
+        put(name + "_dot", Y[:, 8 + k + j], "m/s", f"rate of {name}")
+        put("strain_energy_" + name, out["strain"][:, j], "J", f"strain energy of {name}, K q^2 / 2")
+    F = out["F"]
+    put("Fx", F[:, 0])
+    put("Fy", F[:, 1])
+    put("Fz", F[:, 2])
+    put("normal_force", F[:, 2])
+    put("friction_force", out["friction"])
+    put("friction_ratio", out["ratio"])
+    put("contact_x", out["contact"][:, 0])
+    put("contact_y", out["contact"][:, 1])
+    put("kinetic_energy", out["kinetic"])
+    put("elastic_energy", out["elastic"])
+    put("gravity_energy", out["potential"] - out["elastic"])
+    energy = out["kinetic"] + out["potential"]
+    put("energy", energy)
+    put("dissipated", Y[:, 8 + 2 * k])
+    for c, name in enumerate(("rim_deflection", "rim_slope", "contact_shift", "neglected_gap_term")):
+        put(name, out["rim"][:, c])
+    coords = {"t": Column(("t",), np.asarray(t, dtype=float), {"units": "s", "long_name": "time"})}
+    ds = Columns(cols, coords)
+    summary = _summary(cfg, basis, ds, status, message, counters, wall)
+    ds.attrs.update({
+        "title": "eulerdisk simulation",
+        "config": cfg.to_toml(),
+        "k_per_s": cfg.k_per_s,
+        "k_definition": "k = sqrt(nu E / (rho c R)) (docs/model.md sec. 7)",
+        "status": summary["status"],
+        "message": summary["message"],
+        "method": "dop853",
+        "basis": basis.kind,
+        "basis_coordinates": " ".join(basis.names),
+        "eulerdisk_version": __version__,
+        "Conventions": "CF-1.8",
+        "references": "R. Villanueva and M. Epstein, Vibrations of Euler's disk, Phys. Rev. E 71, 066609 (2005)",
+    })
+    return Result._from_columns(ds, summary, cfg)
+
+
+def _summary(cfg: Config, basis: Basis, ds: Columns, status, message, counters, wall) -> dict:
+    n = ds.sizes["t"]
+    s = {key: None for key in SUMMARY_KEYS}
+    s.update(status=status, message=message, contact_model="rolling", moment_law=cfg.dissipation.sgn,
+             method="dop853", eulerdisk_version=__version__, k_per_s=float(cfg.k_per_s),
+             rhs_evaluations=int(counters[0]), steps=int(counters[1]), wall_s=float(wall), model_warnings=[],
+             n_impacts=0, n_slip_onsets=0, time_sliding_s=0.0, time_in_flight_s=0.0, n_moment_events=0)
+    s["basis"] = basis.kind
+    s["basis_coordinates"] = list(basis.names)
+    s["basis_frequencies_hz"] = [float(f) for f in basis.frequencies_hz]
+    s["modal_damping_ratio"] = float(basis.damping_ratio)
+    if n == 0:
+        return s
+    e = ds["energy"].values
+    d = ds["dissipated"].values
+    N = ds["normal_force"].values
+    W = ds["rim_deflection"].values
+    s.update(
+        t_final_s=float(ds["t"].values[-1]),
+        theta_final_deg=math.degrees(float(ds["theta"].values[-1])),
+        contact_lost_at_s=float(ds["t"].values[-1]) if status == "contact_lost" else None,
+        min_normal_force_N=float(np.min(N)),
+        max_friction_ratio=float(np.max(ds["friction_ratio"].values)),
+        energy_balance_error_rel=float(np.max(np.abs(e + d - e[0])) / abs(e[0])),
+        # z1 and the centre's rates are built from the constraints: their residuals are 0 by construction
+        max_contact_height_residual_m=0.0,
+        max_contact_velocity_residual_m_s=0.0,
+    )
+    s["max_rim_deflection_m"] = float(np.max(np.abs(W)))
+    s["max_neglected_gap_term_m"] = float(np.max(ds["neglected_gap_term"].values))
+    s["model_warnings"] = model_warnings(cfg, ds, "dop853") + _first_order_warning(ds)
+    return s
+
+
+#: the first-order contact holds while the neglected gap term is this small against the rim deflection
+FIRST_ORDER_LIMIT = 0.1
+
+
+def _first_order_warning(ds) -> list[str]:
+    """The run leaves the first-order contact's range where the neglected second-order gap term
+    exceeds FIRST_ORDER_LIMIT of the largest rim deflection so far (docs/modes.md)."""
+    W = np.abs(ds["rim_deflection"].values)
+    second = ds["neglected_gap_term"].values
+    scale = np.maximum.accumulate(W)
+    bad = np.nonzero(second > FIRST_ORDER_LIMIT * np.maximum(scale, 1e-300))[0]
+    if bad.size == 0:
+        return []
+    i = int(bad[0])
+    t = ds["t"].values
+    return [f"first-order contact of the deformed rim left its range at t = {t[i]:.6g} s (theta = "
+            f"{math.degrees(float(ds['theta'].values[i])):.3g} deg): the neglected gap term "
+            f"W_a^2 cos^2/(2 R sin theta) = {second[i]:.3g} m exceeds {FIRST_ORDER_LIMIT:g} of the rim deflection "
+            f"({scale[i]:.3g} m); from there the contact point of a wavy rim may jump"]
