@@ -143,6 +143,10 @@ EXPECT = {
     "solver.max_step": lambda v: v is None or v > 0,
     "model.rigid": lambda v: v in (True, False),
     "model.rotary_inertia": lambda v: v in (True, False),
+    "model.basis": _one_of("paraboloid", "free-plate"),
+    "model.modes": lambda v: isinstance(v, str),
+    "model.n_modes": lambda v: v is None or 1 <= v <= 30,
+    "dissipation.modal_damping": lambda v: v is None or v >= 0,
     "contact.model": _one_of("rolling", "coulomb"),
     "contact.mu": lambda v: v is None or v >= 0,
     "contact.mu_kinetic": lambda v: v is None or v >= 0,
@@ -162,7 +166,7 @@ def _kind(key: str) -> str:
     """float, optfloat, bool or str: the declared type of the field (dataclass annotation)."""
     sec, name = key.split(".")
     ftype = next(f.type for f in dataclasses.fields(SECTIONS[sec]) if f.name == name)
-    return {"bool": "bool", "str": "str", "float": "float"}.get(ftype, "optfloat")
+    return {"bool": "bool", "str": "str", "float": "float", "int | None": "optint"}.get(ftype, "optfloat")
 
 
 def _type_ok(key: str, v) -> bool:
@@ -170,11 +174,30 @@ def _type_ok(key: str, v) -> bool:
     given as strings; a number must be finite)?"""
     kind = _kind(key)
     if v is None:
-        return kind == "optfloat"  # absent
+        return kind in ("optfloat", "optint")  # absent
     if kind == "bool":
         return isinstance(v, bool) or (isinstance(v, str) and v.lower() in ("true", "false"))
     if kind == "str":
-        return isinstance(v, str)
+        # model.modes is also given as a list of "n,s" strings (the issue's ["2,0", "0,1"])
+        return isinstance(v, str) or (key == "model.modes" and isinstance(v, (list, tuple))
+                                      and all(isinstance(x, str) for x in v))
+    if kind == "optint":
+        if isinstance(v, bool):
+            return False
+        if isinstance(v, str):
+            if v.lower() in ("", "none", "null"):
+                return True
+            try:
+                v = float(v)
+            except ValueError:
+                return False
+        if not isinstance(v, (int, float)):
+            return False
+        try:
+            f = float(v)
+        except OverflowError:
+            return False
+        return math.isfinite(f) and f == int(f)
     if isinstance(v, bool):
         return False
     if isinstance(v, str):
@@ -201,6 +224,8 @@ def _assert_valid(cfg: Config) -> None:
         kind = _kind(key)
         if kind in ("float", "optfloat"):
             assert v is None and kind == "optfloat" or type(v) is float and math.isfinite(v), (key, v)
+        elif kind == "optint":
+            assert v is None or type(v) is int, (key, v)
         elif kind == "bool":
             assert type(v) is bool, (key, v)
         else:
@@ -261,6 +286,8 @@ def field_value(key: str, base: Config | None = None):
         options.append(_near(getattr(getattr(base, sec), name)))
     if kind in ("float", "optfloat"):
         options.append(_FLOATS)
+    if kind == "optint":
+        options.append(_INTS | st.sampled_from([1, 4, 30, 31, 0, -1, 2.0, 2.5]))
     if kind == "str":
         options.append(_SPECIAL_TEXT)
     if kind == "bool":
