@@ -522,3 +522,23 @@ def test_a_free_plate_run_writes_its_modes(tmp_path):
     r.to_netcdf(path)
     back = Result.from_netcdf(path)
     assert np.array_equal(back.dataset["q_2_0_sin"].values, ds["q_2_0_sin"].values)
+
+
+def test_the_basis_rows_are_the_plates_energies():
+    """Each free-plate row's modal mass and stiffness against the plate's energy integrals by
+    quadrature (``plate.energy_integrals``: kinetic and strain energy of the shape, the independent
+    Rayleigh route), to 1e-10 (measured 1e-14); the damping ``2 zeta omega m``; the paraboloid's K
+    against its closed form; the cos and sin members equal."""
+    cfg = _cfg(model__basis="free-plate", model__n_modes=6, dissipation__modal_damping=0.01)
+    b = build_basis(cfg)
+    d = cfg.disk
+    for row, mode in zip(b.shapes, b.modes):
+        mass, stiffness = plate.energy_integrals(mode, d.radius, d.thickness, d.density, d.youngs_modulus,
+                                                 d.poisson_ratio)
+        assert row[KM.SHAPE_MASS] == pytest.approx(mass, rel=1e-10)
+        assert row[KM.SHAPE_STIFFNESS] == pytest.approx(stiffness, rel=1e-10)
+        assert row[KM.SHAPE_DAMPING] == pytest.approx(2 * 0.01 * mode.omega * mass, rel=1e-12)
+        assert row[KM.SHAPE_RIM] == 1.0 and abs(row[KM.SHAPE_MEAN]) <= 1e-12 * cfg.mass
+    m = cfg.mass
+    E, c, rho, nu, R = d.youngs_modulus, d.thickness, d.density, d.poisson_ratio, d.radius
+    assert paraboloid_stiffness(cfg) == pytest.approx(2 * m * E * c**2 / (3 * rho * (1 - nu) * R**4), rel=1e-14)

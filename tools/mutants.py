@@ -53,6 +53,7 @@ MODEL = Path("src/eulerdisk/model")
 #: the physics test modules run against every mutant, the fast and broad ones first (with
 #: ``--first-killer`` a mutant stops at its first failure); measured times in docs/mutants.md
 TEST_MODULES = (
+    "tests/test_modal.py",
     "tests/test_plate.py",
     "tests/test_stick.py",
     "tests/test_newton_euler.py",
@@ -75,11 +76,13 @@ FULL_ONLY_TESTS = ("tests/test_solver.py::test_radau_agrees_with_dop853_on_a_sti
 FULL_EXTRA_MODULES = ("tests/test_radau.py",)
 #: modules that check only these model files, symbolically (no kernels): not run for mutants of
 #: other files, which they cannot see (test_model imports model.kinematics and model.energies only)
-#: test_plate checks the free plate's modes (plate.py), which no kernel uses yet;
+#: test_modal checks the floating-frame kernel of several modes (core/modal.py, basis.py), run first
+#: for their mutants; test_plate checks the free plate's modes (plate.py);
 #: test_stick checks the exact moment law, whose numerics are core/stick.py's and, in sliding,
 #: core/free.py's (the other mutants are regularised-law mistakes it cannot see, and it is first
 #: so that its mutants die at once)
-ONLY_FOR_FILES = {"tests/test_plate.py": ("../plate.py",),
+ONLY_FOR_FILES = {"tests/test_modal.py": ("../core/modal.py", "../basis.py"),
+                  "tests/test_plate.py": ("../plate.py",),
                   "tests/test_model.py": ("kinematics.py", "energies.py"),
                   "tests/test_stick.py": ("../core/stick.py", "../core/free.py")}
 #: never run against a mutant: they compare with the package's own stored output or files
@@ -226,6 +229,28 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("plate_frequency_radius_power", "../plate.py",
            "/ (density * thickness)) / radius**2", "/ (density * thickness)) / radius",
            "free plate: omega = lam^2 / a sqrt(D / (rho h)) instead of lam^2 / a^2 (wrong scaling with size)"),
+    Mutant("modal_contact_shift_dropped", "../core/modal.py",
+           "rho[i] = R * eP[i] + W * a3[i] - Wa * cot * e1[i]", "rho[i] = R * eP[i] + W * a3[i]",
+           "several modes: the deformed rim's contact point not shifted along the rim (delta = 0) in the "
+           "equations, while the rolling condition keeps it"),
+    Mutant("modal_sin_member_rim", "../core/modal.py",
+           "    return shape_row[SHAPE_RIM] * math.sin(n * alpha)\n",
+           "    return shape_row[SHAPE_RIM] * math.cos(n * alpha)\n",
+           "several modes: the sin member's deflection at P taken as the cos member's in the constraint's "
+           "columns (the contact force drives the wrong shape)"),
+    Mutant("modal_centrifugal_sign", "../core/modal.py",
+           "f[r] -= (S * acc - mj * q[j] * wperp2 +", "f[r] -= (S * acc + mj * q[j] * wperp2 +",
+           "several modes: the modes' centrifugal term (d T / d q_j of mu |omega_perp|^2 / 2) with the wrong sign"),
+    Mutant("modal_mean_gravity_lost", "../core/modal.py",
+           "b_theta += eP[i] * (a10[i] + g * Z[i])", "b_theta += eP[i] * a10[i]",
+           "floating frame: the gravity of a shape with a mean (the paraboloid's centre-of-mass shift) lost "
+           "from the theta equation"),
+    Mutant("modal_damping_power_lost", "../core/modal.py",
+           "        power -= cj * qd[j] * qd[j]\n", "",
+           "several modes: the modal damping's power left out of the dissipated work"),
+    Mutant("basis_stiffness_in_hertz", "../basis.py",
+           "K = mass * mode.omega**2", "K = 4.0 * mass * mode.omega**2",
+           "free-plate basis: each mode's stiffness four times too large (its frequency doubled)"),
     Mutant("stick_omega2_axis_sign", "../core/stick.py",
            "B[2, 1] = -sth  # omega_2", "B[2, 1] = sth  # omega_2",
            "exact moment law: the moment about e2 acts on psi with the wrong sign (it drives the rolling "
@@ -428,15 +453,20 @@ def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: boo
         env["NUMBA_CACHE_DIR"] = str(work / "numba-cache")
         env["PYTHONDONTWRITEBYTECODE"] = "1"
         env.pop("PYTEST_ADDOPTS", None)
-        # regenerate; first make sure that the copy, not an installed package, is imported
-        code = ("import sys, eulerdisk, eulerdisk.codegen as cg\n"
-                f"assert eulerdisk.__file__.startswith({str(src)!r}), eulerdisk.__file__\n"
-                "sys.exit(cg.main([]))\n")
-        t0 = time.perf_counter()
-        rc, log = _run([sys.executable, "-c", code], env, work, limits.step_s, work / "codegen.log", limits.memory_gb)
-        out.codegen_s = time.perf_counter() - t0
-        if rc != 0:
-            raise ScriptError(f"kernel generation failed (exit {rc}); see {work / 'codegen.log'}:\n{log[-2000:]}")
+        # regenerate; first make sure that the copy, not an installed package, is imported. The
+        # kernels are generated from model/ alone: a mutant of another file (core/, plate.py, basis.py)
+        # leaves them as they are, and its ~45 s of generation is skipped (the baseline's run shows
+        # that regenerating the pristine model reproduces the committed kernels)
+        if mutant is None or not mutant.file.startswith("../"):
+            code = ("import sys, eulerdisk, eulerdisk.codegen as cg\n"
+                    f"assert eulerdisk.__file__.startswith({str(src)!r}), eulerdisk.__file__\n"
+                    "sys.exit(cg.main([]))\n")
+            t0 = time.perf_counter()
+            rc, log = _run([sys.executable, "-c", code], env, work, limits.step_s, work / "codegen.log",
+                           limits.memory_gb)
+            out.codegen_s = time.perf_counter() - t0
+            if rc != 0:
+                raise ScriptError(f"kernel generation failed (exit {rc}); see {work / 'codegen.log'}:\n{log[-2000:]}")
         out.kernels_changed = _kernel_body(generated) != before
         if mutant is None and out.kernels_changed:
             raise ScriptError("regenerating the unmutated model changed the kernels: run `make regen` first")

@@ -139,19 +139,13 @@ def outputs(cfg: Config, basis: Basis, Y: np.ndarray) -> dict[str, np.ndarray]:
     shapes = np.ascontiguousarray(basis.shapes)
     k = basis.k
     n = Y.shape[0]
-    info = np.empty(KM.N_INFO)
-    ud = np.empty(3 + k)
-    F = np.empty((n, 3))
-    rim = np.empty((n, 4))
-    V1 = np.empty((n, 3))
-    TV = np.empty((n, 2))
-    for i in range(n):
-        y = np.ascontiguousarray(Y[i])
-        KM.accelerations(y, pm, shapes, ud, info)
-        F[i] = info[KM.I_FORCE:KM.I_FORCE + 3]
-        rim[i] = info[KM.I_W], info[KM.I_WA], info[KM.I_SHIFT], info[KM.I_SECOND]
-        V1[i] = KM.centre_velocity(y, pm, shapes)
-        TV[i] = KM.energy(y, pm, shapes)
+    out = np.empty((n, 12))
+    if n:
+        KM.sample_outputs(np.ascontiguousarray(Y), pm, shapes, out)
+    F = out[:, 0:3]
+    rim = out[:, 3:7]
+    V1 = out[:, 7:10]
+    TV = out[:, 10:12]
     R = cfg.disk.radius
     phi, theta = Y[:, 2], Y[:, 3]
     q = Y[:, 5:5 + k]

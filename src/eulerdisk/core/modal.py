@@ -573,3 +573,27 @@ def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol
 TABLES = (np.ascontiguousarray(_dop.A[: _dop.N_STAGES, : _dop.N_STAGES]), np.ascontiguousarray(_dop.B),
           np.ascontiguousarray(_dop.E3), np.ascontiguousarray(_dop.E5), np.ascontiguousarray(_dop.D),
           np.ascontiguousarray(_dop.A_EXTRA))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def sample_outputs(Y, pm, shapes, out):
+    """Per sample (row of ``Y``): ``out[i] = [F (3), W, W_a, R delta, neglected term, r1' (3), T, V]``."""
+    k = shapes.shape[0]
+    ud = np.empty(3 + k)
+    info = np.empty(N_INFO)
+    for i in range(Y.shape[0]):
+        y = Y[i]
+        accelerations(y, pm, shapes, ud, info)
+        for c in range(3):
+            out[i, c] = info[I_FORCE + c]
+        out[i, 3] = info[I_W]
+        out[i, 4] = info[I_WA]
+        out[i, 5] = info[I_SHIFT]
+        out[i, 6] = info[I_SECOND]
+        vx, vy, vz = centre_velocity(y, pm, shapes)
+        out[i, 7] = vx
+        out[i, 8] = vy
+        out[i, 9] = vz
+        T, V = energy(y, pm, shapes)
+        out[i, 10] = T
+        out[i, 11] = V
