@@ -542,3 +542,66 @@ def test_the_basis_rows_are_the_plates_energies():
     m = cfg.mass
     E, c, rho, nu, R = d.youngs_modulus, d.thickness, d.density, d.poisson_ratio, d.radius
     assert paraboloid_stiffness(cfg) == pytest.approx(2 * m * E * c**2 / (3 * rho * (1 - nu) * R**4), rel=1e-14)
+
+
+# ------------------------------------------------------------------ linearised rolling frequencies
+def test_linearised_rolling_frequencies_are_the_simulated_spectrums():
+    """The free-plate model linearised about steady rolling at 20 deg (no dissipation; the contact
+    frame, in which the travelling load stands still: ``analysis.linear.linear_modes_modal``) against
+    the spectrum of a simulated motion started near that steady rolling, in the same frame: each
+    linearised frequency has a spectral peak within 1 % of it (issue 9). 8 s sampled at 0.1 ms
+    (Hann window, zero-padded, the peak interpolated: 0.02 Hz resolution, 1 % of the nutation's
+    1.9 Hz). Measured: 2.3e-4 for the nutation (about the spectrum's resolution), below 8e-6 for the
+    seven others (the contact's bounce at 32.95 Hz, the modes as the contact sees them)."""
+    from eulerdisk.analysis.linear import _pairs, linear_modes_modal, steady_state_modal
+
+    cfg = _free(4)
+    basis = build_basis(cfg)
+    k = basis.k
+    st = steady_state_modal(cfg)
+    freqs = linear_modes_modal(cfg, st) / (2 * math.pi)
+    assert freqs.size == 1 + k  # theta and each modal coordinate
+    rng = np.random.default_rng(5)
+    y0 = st.y.copy()
+    y0[3] += 1e-4
+    y0[5:5 + k] += rng.normal(size=k) * 2e-7
+    y0[8 + k:8 + 2 * k] += rng.normal(size=k) * 2e-4
+    y0[6 + k] += 1e-3
+    dt = 1e-4
+    t, Y = _integrate(cfg, basis, y0, 8.0, out_dt=dt, rtol=1e-11)
+    # to the contact frame: each pair turned by n psi back to psi = 0
+    Z = Y[:, 5:5 + k].copy()
+    for jc, js, n in _pairs(basis):
+        c, s = np.cos(n * Y[:, 4]), np.sin(n * Y[:, 4])
+        # z = R(D) q with D = -psi: z_c = q_c cos(nD) + q_s sin(nD), z_s = -q_c sin(nD) + q_s cos(nD)
+        Z[:, jc] = Y[:, 5 + jc] * c - Y[:, 5 + js] * s
+        Z[:, js] = Y[:, 5 + jc] * s + Y[:, 5 + js] * c
+    series = [Y[:, 3]] + [Z[:, j] for j in range(k)]
+    n_fft = 1 << 22
+    f = np.fft.rfftfreq(n_fft, dt)
+    spec = sum(np.abs(np.fft.rfft((x - x.mean()) * np.hanning(x.size), n_fft)) / np.ptp(x) for x in series)
+    for f0 in freqs:
+        window = (f >= 0.97 * f0) & (f <= 1.03 * f0)
+        i = np.nonzero(window)[0][np.argmax(spec[window])]
+        a, b, c = np.log(spec[i - 1:i + 2])
+        peak = f[i] + 0.5 * (a - c) / (a - 2 * b + c) * (f[1] - f[0])
+        assert abs(peak - f0) <= 0.01 * f0, (f0, peak)
+
+
+def test_modes_command_lists_the_free_plate_models_rolling_frequencies(capsys):
+    """``eulerdisk modes --json`` with the free-plate basis: the plate's rows and the model's rolling
+    ones (the nutation first), those the linearisation gives; a free-plate config with the exact
+    moment law still lists them (the conservative motion has no moment law)."""
+    import json
+
+    from eulerdisk.analysis.linear import linear_modes_modal
+    from eulerdisk.cli import main
+
+    assert main(["modes", "pseudosteady", "--set", "model.basis=free-plate", "--set", "model.n_modes=2",
+                 "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    rolling = [r for r in rows if r["rolling"]]
+    assert rolling[0]["mode"] == "nutation (theta)" and len(rolling) == 4
+    want = linear_modes_modal(_free(2)) / (2 * math.pi)
+    assert np.allclose([r["frequency_hz"] for r in rolling], want, rtol=1e-6)
+    assert [r["mode"] for r in rows if not r["rolling"]][:2] == ["(2,0)", "(0,1)"]

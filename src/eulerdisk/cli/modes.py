@@ -4,9 +4,11 @@ Two lists for the config's disk: the free circular plate's bending modes (Kirchh
 the free-edge frequency equation: :mod:`eulerdisk.plate`), and the frequencies of the model that
 ``eulerdisk run`` integrates (the paper's rigid motion plus the paraboloid mode ``w1``), linearised
 about steady rolling at the config's initial inclination (:mod:`eulerdisk.analysis.linear`), marked
-``rolling``. The first list is what a free steel plate rings at; the second what the model can ring
-at. The free plate's lowest mode, ``(2, 0)``, has two nodal diameters and moves the rim, which the
-paraboloid cannot.
+``rolling`` (with ``model.basis = "free-plate"``: the model with the plate's modes, linearised in the
+frame that follows the contact point, in which the travelling load stands still:
+:func:`eulerdisk.analysis.linear.linear_modes_modal`). The first list is what a free steel plate rings
+at; the second what the model can ring at. The free plate's lowest mode, ``(2, 0)``, has two nodal
+diameters and moves the rim, which the paraboloid cannot.
 """
 
 from __future__ import annotations
@@ -42,6 +44,8 @@ def modes_table(cfg, n_modes: int) -> list[dict]:
         conservative = cfg.replace({"dissipation.rolling_mu1": 0.0, "dissipation.rolling_mu2": 0.0,
                                     "dissipation.rolling_mu3": 0.0})
         try:
+            if cfg.model.basis == "free-plate":
+                return rows + _free_plate_rolling_rows(conservative)
             lin = linear_modes(conservative)
         except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as e:  # no steady rolling found there
             print(f"eulerdisk: warning: the model's modes are not listed: no steady rolling found at theta0 = "
@@ -53,6 +57,21 @@ def modes_table(cfg, n_modes: int) -> list[dict]:
     if lin.bending is not None:
         rows.append({"basis": "paraboloid", "mode": "bending (w1)", "n": 0, "s": None, "lambda2": None,
                      "pair": False, "frequency_hz": lin.bending / (2 * math.pi), "rolling": True})
+    return rows
+
+
+def _free_plate_rolling_rows(cfg) -> list[dict]:
+    """The free-plate model's frequencies about steady rolling, in the contact-following frame
+    (``analysis.linear.linear_modes_modal``): the nutation first, then the modes coupled through the
+    contact (the rim's bounce on the table and the modes as the contact point sees them)."""
+    from eulerdisk.analysis.linear import linear_modes_modal
+
+    freqs = linear_modes_modal(cfg) / (2 * math.pi)
+    rows = []
+    for i, f in enumerate(freqs):
+        mode = "nutation (theta)" if i == 0 else f"coupled mode {i} (contact frame)"
+        rows.append({"basis": "free-plate", "mode": mode, "n": None, "s": None, "lambda2": None, "pair": False,
+                     "frequency_hz": float(f), "rolling": True})
     return rows
 
 
@@ -70,15 +89,16 @@ def run_modes(args) -> int:
           f"rho = {fmt(d.density, '.4g')} kg/m^3")
     print("   (n,s)   lambda^2   frequency [Hz]   (n nodal diameters, s nodal circles; n >= 1: a cos/sin pair)")
     for r in rows:
-        if r["basis"] == "free-plate":
+        if not r["rolling"]:
             print(f"  {r['mode']:>6s} {r['lambda2']:10.4f}   {r['frequency_hz']:14.6g}")
     rolling = [r for r in rows if r["rolling"]]
     if rolling:
-        how = "rigid disk" if cfg.model.rigid else "the paraboloid mode w1"
+        how = ("rigid disk" if cfg.model.rigid else "the free plate's modes of model.basis, in the frame that "
+               "follows the contact point" if cfg.model.basis == "free-plate" else "the paraboloid mode w1")
         print(f"the model's modes, linearised about steady rolling at theta0 = {fmt(cfg.initial.theta0_deg, 'g')} "
               f"deg without dissipation ({how}; rolling):")
         for r in rolling:
-            print(f"  {r['mode']:18s} {r['frequency_hz']:14.6g} Hz")
+            print(f"  {r['mode']:32s} {r['frequency_hz']:14.6g} Hz")
     if thin_plate_problem(cfg):
         print("note: the disk is thick for a thin plate: Kirchhoff's frequencies above overestimate its own "
               "(shear deformation, left out of the thin-plate model, lowers them)", file=sys.stderr)
