@@ -605,3 +605,56 @@ def test_modes_command_lists_the_free_plate_models_rolling_frequencies(capsys):
     want = linear_modes_modal(_free(2)) / (2 * math.pi)
     assert np.allclose([r["frequency_hz"] for r in rolling], want, rtol=1e-6)
     assert [r["mode"] for r in rows if not r["rolling"]][:2] == ["(2,0)", "(0,1)"]
+
+
+def test_the_animation_draws_the_deformed_plate_with_its_nodal_lines(tmp_path):
+    """A free-plate run animates (GIF): the deflection field of the modes, exaggerated so that the
+    largest rim deflection is 12 % of the radius, and its zero level drawn (contourpy)."""
+    from eulerdisk import simulate
+    from eulerdisk.analysis.animate import _nodal_lines, animate, auto_exaggeration
+
+    r = simulate(_cfg(model__basis="free-plate", model__n_modes=2, run__t_end=0.3))
+    ex = auto_exaggeration(r)
+    peak = np.max(np.abs(r.dataset["rim_deflection"].values))
+    assert 0.05 * 0.5 <= ex * peak <= 0.2 * 0.5
+    info = animate(r, tmp_path / "a.gif", fps=10, speed=1.0, t_start=0.1, t_end=0.3, dpi=40)
+    assert info.frames == 3 and (tmp_path / "a.gif").stat().st_size > 0
+
+    class Axes:  # records what is drawn
+        def __init__(self):
+            self.lines = []
+
+        def plot(self, x, y, z, **kw):
+            self.lines.append(np.stack([x, y, z], axis=1))
+            return [None]
+
+    ax = Axes()
+    rr = np.linspace(0, 0.5, 13)
+    aa = np.linspace(0, 2 * np.pi, 97)
+    RR, AA = np.meshgrid(rr, aa)
+    _nodal_lines(ax, rr, aa, np.cos(2 * (AA - np.pi / 2)) * RR**2, 1.0, np.eye(3), np.zeros(3))
+    # cos(2 alpha): two nodal diameters, at body angles +-45 deg and +-135 deg
+    pts = np.concatenate(ax.lines)
+    body_angle = np.arctan2(pts[:, 1], pts[:, 0])
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    on = r > 0.05
+    assert np.all(np.abs(np.cos(2 * body_angle[on])) < 1e-2)
+
+
+def test_a_free_plate_result_plays_its_rim_deflection(tmp_path):
+    """``eulerdisk sound`` on a free-plate result: the rim's deflection at P by default (no w1 there:
+    asking for it is a one-line error naming the signals the result has)."""
+    from eulerdisk import simulate
+    from eulerdisk.analysis.sound import make_sound
+    from eulerdisk.cli import main
+
+    r = simulate(_cfg(model__basis="free-plate", model__n_modes=2, run__t_end=1.0))
+    s = make_sound(r, "rim_deflection", speed=1.0, pitch=20.0)
+    assert s.samples.size > 0 and np.max(np.abs(s.samples)) > 0
+    with pytest.raises(ConfigError) as err:
+        make_sound(r, "w1")
+    assert "rim_deflection" in str(err.value)
+    path = tmp_path / "r.nc"
+    r.to_netcdf(path)
+    assert main(["sound", str(path), "--speed", "1", "--pitch", "20"]) == 0
+    assert (tmp_path / "sound_rim_deflection.wav").exists()

@@ -53,13 +53,33 @@ class AnimationInfo:
     def describe(self) -> str:
         return (f"{self.frames} frames at {self.fps:g} fps: t = {self.t0:.4g}-{self.t1:.4g} s simulated at "
                 f"{self.speed:g}x real time ({(self.t1 - self.t0) / self.speed:.3g} s of animation); "
-                f"bending w1 exaggerated {self.exaggerate:g}x")
+                f"bending exaggerated {self.exaggerate:g}x")
+
+
+def _nodal_lines(ax, rr, aa, w, ex, A, r1) -> list:
+    """The zero level of the deflection ``w`` (grid ``aa x rr``) drawn on the deformed disk."""
+    import contourpy
+
+    arts = []
+    gen = contourpy.contour_generator(rr, aa, w)
+    for line in gen.lines(0.0):
+        if len(line) < 2:
+            continue
+        r = line[:, 0]
+        a = line[:, 1]
+        X, Y = r * np.sin(a), -r * np.cos(a)
+        body = np.stack([X, Y, np.zeros_like(r)], axis=-1)  # on the zero level the deflection is 0
+        world = body @ A.T + r1
+        arts += ax.plot(world[:, 0], world[:, 1], world[:, 2], color="k", lw=0.9, zorder=3)
+    return arts
 
 
 def auto_exaggeration(result, fraction: float = 0.12) -> float:
-    """A round factor that makes the largest ``|w1|`` of the run ``fraction`` of the radius
-    (one significant digit; 1 if the disk does not bend)."""
-    w = np.asarray(result.dataset["w1"].values, dtype=float)
+    """A round factor that makes the largest ``|w1|`` of the run (with the free plate's modes: the
+    largest rim deflection at the contact point) ``fraction`` of the radius (one significant digit; 1
+    if the disk does not bend)."""
+    ds = result.dataset
+    w = np.asarray(ds["w1"].values if "w1" in ds else ds["rim_deflection"].values, dtype=float)
     w = w[np.isfinite(w)]
     peak = float(np.max(np.abs(w))) if w.size else 0.0
     if peak <= 0:
@@ -217,17 +237,32 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
 
     # angles interpolated unwrapped (they are continuous in the state)
     x1, y1, z1 = at("x1"), at("y1"), at("z1")
-    phi, theta, psi, w1 = at("phi"), at("theta"), at("psi"), at("w1")
+    phi, theta, psi = at("phi"), at("theta"), at("psi")
     px, py = ds["contact_x"].values, ds["contact_y"].values
     A = _rotation(phi, theta, psi)
     R = result.config.disk.radius
+    modal = "w1" not in ds
 
-    nr, na = 7, 48
+    nr, na = (13, 97) if modal else (7, 48)
     rr = np.linspace(0.0, R, nr)
     aa = np.linspace(0.0, 2 * np.pi, na)
     RR, AA = np.meshgrid(rr, aa)
     X, Y = RR * np.sin(AA), -RR * np.cos(AA)  # rim parameter gamma as in docs/model.md sec. 4
     fshape = 1.0 - (X**2 + Y**2) / R**2
+    if modal:  # the deflection field sum_k q_k phi_k on the grid, per frame
+        from eulerdisk.basis import build_basis
+        from eulerdisk.plate import mode_shape
+
+        basis = build_basis(result.config)
+        body_angle = AA - 0.5 * np.pi  # (X, Y) = r (cos, sin) of the body angle
+        shapes = [mode_shape(mode, RR / R) * (np.cos(mode.n * body_angle) if name.endswith("_cos")
+                                              else np.sin(mode.n * body_angle))
+                  for mode, name in zip(basis.modes, basis.names)]
+        q = np.stack([at(name) for name in basis.names], axis=1)
+        field = np.einsum("fk,kij->fij", q, np.array(shapes))
+        w_scale = float(np.max(np.abs(field))) or 1.0
+    else:
+        w1 = at("w1")
 
     # view box: the whole span's centre positions +- R
     m = (t >= a) & (t <= b)
@@ -261,8 +296,9 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
     gx, gy = np.meshgrid(np.linspace(lo[0], hi[0], 2), np.linspace(lo[1], hi[1], 2))
     ax.plot_surface(gx, gy, np.zeros_like(gx), color="0.85", alpha=0.5, shade=False, zorder=0)
     title = fig.text(0.02, 0.95, "", fontsize=9, family="monospace")
-    fig.text(0.02, 0.02, f"bending w1 x {ex:g} (exaggerated); red: contact point P and its path",
-             fontsize=7, color="0.3")
+    what = ("the free plate's modes, deflection x {ex:g} (exaggerated; red/blue: up/down, black: nodal lines)"
+            if modal else "bending w1 x {ex:g} (exaggerated)").format(ex=ex)
+    fig.text(0.02, 0.02, f"{what}; red: contact point P and its path", fontsize=7, color="0.3")
     path_line, = ax.plot([], [], [], color="tab:red", lw=0.9, alpha=0.7, zorder=1)
     p_dot, = ax.plot([], [], [], "o", color="red", mec="darkred", ms=5, zorder=5)
     spoke, = ax.plot([], [], [], color="k", lw=1.2, zorder=4)
@@ -272,15 +308,22 @@ def animate(result, out: str | Path, *, exaggerate: float | None = None, fps: fl
     def draw(i: int):
         if state["surf"] is not None:
             state["surf"].remove()
-        Z = ex * w1[i] * fshape
+        if modal:
+            w = field[i]
+            Z = ex * w
+            shade = 0.5 + 0.5 * w / w_scale
+        else:
+            Z = ex * w1[i] * fshape
+            shade = 0.5 + 0.5 * (fshape - 0.5) * (1.0 if w1[i] >= 0 else -1.0)
         body = np.stack([X, Y, Z], axis=-1)
         world = body @ A[i].T + np.array([x1[i], y1[i], z1[i]])
-        shade = 0.5 + 0.5 * (fshape - 0.5) * (1.0 if w1[i] >= 0 else -1.0)
         for art in state["extra"]:
             art.remove()
         state["surf"] = ax.plot_surface(world[..., 0], world[..., 1], world[..., 2], facecolors=cmap(shade),
                                         linewidth=0, antialiased=False, shade=True, alpha=0.95, zorder=2)
         state["extra"] = ax.plot(world[:, -1, 0], world[:, -1, 1], world[:, -1, 2], color="0.15", lw=1.0, zorder=3)
+        if modal:
+            state["extra"] += _nodal_lines(ax, rr, aa, field[i], ex, A[i], np.array([x1[i], y1[i], z1[i]]))
         k = np.searchsorted(t, tf[i], side="right")
         j0 = np.searchsorted(t, a)
         path_line.set_data_3d(px[j0:k], py[j0:k], np.zeros(max(0, k - j0)))

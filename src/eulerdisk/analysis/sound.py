@@ -48,7 +48,7 @@ SAMPLE_RATE = 44_100
 DEFAULT_SPEED = 2.0
 DEFAULT_PITCH = "auto"
 DEFAULT_LEVEL = 0.5
-SIGNALS = ("w1", "normal_force")
+SIGNALS = ("w1", "normal_force", "rim_deflection")
 #: ``pitch = "auto"`` puts the loudest simulated tone here [Hz], unless it is already in ``AUDIBLE``
 AUTO_TARGET_HZ = 700.0
 AUDIBLE = (200.0, 4000.0)
@@ -143,11 +143,16 @@ def _signal(result, name: str) -> tuple[np.ndarray, np.ndarray]:
     from eulerdisk.analysis.spectral import quasi_static_w1
 
     ds = result.dataset
-    if name not in SIGNALS:
-        raise ConfigError("--signal", f"{name!r} is not a signal; allowed: {', '.join(SIGNALS)}")
+    here = [n for n in SIGNALS if n in ds]  # w1: the paraboloid's runs; rim_deflection: the free plate's
+    if name not in here:
+        raise ConfigError("--signal", f"{name!r} is not a signal of this result; allowed: {', '.join(here)}")
     t = np.asarray(ds["t"].values, dtype=float)
     if name == "w1":
         x = ds["w1"].values - quasi_static_w1(result)
+    elif name == "rim_deflection":
+        # the rim's deflection at the contact point (model.basis = "free-plate"), its mean removed (the
+        # high-pass below takes the slow sag under the travelling load)
+        x = ds["rim_deflection"].values - float(np.mean(ds["rim_deflection"].values))
     else:
         x = ds["normal_force"].values - result.config.mass * result.config.gravity.g
     ok = np.isfinite(x)
@@ -169,11 +174,14 @@ def frequencies_of(result, t0: float | None = None, t1: float | None = None) -> 
 
     The forced frequency is :func:`~eulerdisk.analysis.spectral.forced_frequency` after the first
     second (or fifth) of the span, its extremes; the natural one is the linearised bending frequency
-    (``analysis.linear``).
+    (``analysis.linear``). Empty for a free-plate run (several natural frequencies: ``eulerdisk modes``).
     """
     from eulerdisk.analysis import spectral as sp
 
     out: dict = {}
+    if result.config.model.basis != "paraboloid":
+        # several modes: no one natural frequency (eulerdisk modes lists them); forced_frequency reads w1
+        return out
     try:
         from eulerdisk.analysis.linear import linear_modes
 
@@ -265,7 +273,9 @@ def make_sound(result, signal: str = "w1", *, speed: float = DEFAULT_SPEED, pitc
     Parameters
     ----------
     result : Result
-    signal : {"w1", "normal_force"}
+    signal : {"w1", "normal_force", "rim_deflection"}
+        ``w1`` for the paraboloid's runs, ``rim_deflection`` (the rim's deflection at the contact point)
+        for the free plate's.
     speed : float
         Time compression (> 0): the sound lasts the simulated span / ``speed``.
     pitch : float or {"auto", "tape"}

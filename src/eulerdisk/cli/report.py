@@ -63,6 +63,8 @@ def run_sound(args) -> int:
     from eulerdisk.analysis import sound as snd
 
     result, path = load_result(args.result)
+    if args.signal is None:  # the bending: w1, or with the free plate's modes the rim's deflection at P
+        args.signal = "w1" if "w1" in result.columns else "rim_deflection"
     out = Path(args.out) if args.out else path.with_name(f"sound_{args.signal}.wav")
     if out.suffix.lower() != ".wav":
         raise ConfigError("--out", f"{str(out)!r} must end in .wav")
@@ -115,7 +117,8 @@ def register(sub) -> None:
                                    "at 0.5-2.4 kHz (pitch 270). When pitch and speed differ, librosa's phase "
                                    "vocoder stretches the time, keeping the frequencies. What was done is printed.")
     s.add_argument("result", metavar="RESULT.nc", help="a result.nc (or the folder holding it)")
-    s.add_argument("--signal", choices=("w1", "normal_force"), default="w1", help="what to play (default w1)")
+    s.add_argument("--signal", choices=("w1", "normal_force", "rim_deflection"), default=None,
+                   help="what to play (default: w1, or rim_deflection for a model.basis = free-plate result)")
     s.add_argument("--out", metavar="FILE.wav", help="output (default sound_<signal>.wav beside RESULT.nc)")
     s.add_argument("--speed", type=_float("--speed"), default=2.0,
                    help="time compression (> 0): the sound lasts the simulated span / SPEED; frequencies are not "
