@@ -116,20 +116,23 @@ def main() -> int:
     print("\n### The softer disk (E/2, the paper's Fig. 8): pitch\n")
     soft = run("soft", {"model.basis": "free-plate"}, preset="pseudosteady-soft")[0]
     soft1 = run("soft paraboloid", {}, preset="pseudosteady-soft")[0]
-    print("| window [s] | q_2_0 E [Hz] | q_2_0 E/2 [Hz] | N E [Hz] | N E/2 [Hz] | max |W_P| E [mm] | "
-          "max |W_P| E/2 [mm] | N paraboloid E/2 [Hz] |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| window [s] | theta E / E/2 [deg] | q_2_0 E [Hz] | 2 psi' E [Hz] | q_2_0 E/2 [Hz] | 2 psi' E/2 [Hz] | "
+          "N E [Hz] | N E/2 [Hz] | max |W_P| E [mm] | max |W_P| E/2 [mm] | N paraboloid E/2 [Hz] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     ts = soft.dataset["t"].values
     for tc in (3.0, 7.0, 11.0, 14.5):
         a, b = tc - 1.0, tc + 1.0
         m1 = (t >= a) & (t <= b)
         m2 = (ts >= a) & (ts <= b)
-        vals = [_peak(t, ds["q_2_0_cos"].values, a, b), _peak(ts, soft.dataset["q_2_0_cos"].values, a, b),
+        two_psi = [2 * abs(x["psi_dot"].values[mm].mean()) / (2 * math.pi) for x, mm in ((ds, m1), (soft.dataset, m2))]
+        th_pair = [math.degrees(x["theta"].values[mm].mean()) for x, mm in ((ds, m1), (soft.dataset, m2))]
+        vals = [_peak(t, ds["q_2_0_cos"].values, a, b), two_psi[0], _peak(ts, soft.dataset["q_2_0_cos"].values, a, b),
+                two_psi[1],
                 _peak(t, ds["normal_force"].values, a, b), _peak(ts, soft.dataset["normal_force"].values, a, b),
                 1e3 * np.max(np.abs(ds["rim_deflection"].values[m1])),
                 1e3 * np.max(np.abs(soft.dataset["rim_deflection"].values[m2])),
                 _peak(soft1.dataset["t"].values, soft1.dataset["normal_force"].values, a, b)]
-        print(f"| {a:g}-{b:g} | " + " | ".join(f"{v:.3f}" for v in vals) + " |")
+        print(f"| {a:g}-{b:g} | {th_pair[0]:.2f} / {th_pair[1]:.2f} | " + " | ".join(f"{v:.3f}" for v in vals) + " |")
     print(f"\nsoft: status {soft.summary['status']} at t = {soft.summary['t_final_s']:.3f} s, min N after 2 s "
           f"{soft.dataset['normal_force'].values[ts >= T_SETTLED].min():.1f} N")
     for label, (r, _) in results.items():

@@ -21,6 +21,9 @@ from eulerdisk.config import Config, parse_modes
 from eulerdisk.core.modal import N_PM, PM_D1, PM_D2, PM_D3, PM_EPS, PM_G, PM_I1, PM_I3, PM_M, PM_R, PM_SGN
 from eulerdisk.plate import PlateMode, free_plate_modes, shape_integrals
 
+__all__ = ["DEFAULT_FREE_PLATE_MODES", "Basis", "build_basis", "kernel_parameters", "paraboloid_damping_ratio",
+           "paraboloid_stiffness"]
+
 #: ``model.n_modes`` when ``model.basis = "free-plate"`` gives neither it nor ``model.modes``: the
 #: modes up to (1, 1), 7 coordinates
 DEFAULT_FREE_PLATE_MODES = 4

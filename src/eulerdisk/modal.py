@@ -20,6 +20,9 @@ from eulerdisk.config import Config, ConfigError
 from eulerdisk.core import modal as KM
 from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result
 
+__all__ = ["FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "check_supported", "integrate_modal", "outputs",
+           "result_from_samples", "simulate_free_plate"]
+
 STATUS = {KM.COMPLETED: "completed", KM.THETA_MIN: "theta_min", KM.CONTACT_LOST: "contact_lost",
           KM.FAILED: "failed"}
 
