@@ -57,13 +57,13 @@ def test_every_file_exists(out, data):
 
 def test_claims_are_complete_and_verdicts_follow_the_stated_rule(data):
     claims = data["claims"]
-    assert [c["number"] for c in claims] == list(range(1, 11))
-    assert [c["model_md_claim"] for c in claims] == ["1", "1", "2", "3", "4", "5", "6", "7", "7", "7"]
+    assert [c["number"] for c in claims] == list(range(1, 13))
+    assert [c["model_md_claim"] for c in claims] == ["1", "1", "2", "3", "4", "5", "6", "7", "7", "7", "7", "5"]
     for c in claims:
         assert c["verdict"] in rp.VERDICTS
         assert c["paper"] and c["measure"] and c["rule"] and c["finding"] and c["metrics"] and c["conditions"]
         holds = [x["holds"] for x in c["conditions"]]
-        if c["number"] in (5, 8):  # graded: the first condition is the strong one
+        if c["number"] in (5, 8, 11):  # graded: the first condition is the strong one
             expect = "reproduced" if holds[0] else ("partly" if holds[1] else "not reproduced")
         else:
             expect = "reproduced" if all(holds) else ("partly" if any(holds) else "not reproduced")
@@ -88,6 +88,8 @@ def test_conditions_follow_from_the_numbers(data):
     assert cond[7][1] == (abs(m[7]["ratio_psi_median_second_half"] / m[7]["ratio_psi_median_pseudosteady"] - 1)
                           <= 0.05)
     assert cond[8] == [m[8]["contact_lost_at_s"] is not None, m[8]["min_N_over_mg"] <= 0.1]
+    assert cond[11] == [m[11]["contact_lost_at_s"] is not None, m[11]["min_N_after_startup_over_mg"] <= 0.1]
+    assert cond[12] == [m[12]["rim_deflection_ratio"] >= 1.2, abs(m[12]["pitch_ratio_worst"] - 1) <= 0.02]
 
 
 def _md_sections(text: str) -> dict[int, str]:
@@ -134,7 +136,7 @@ def test_report_prints_claims_json_values(out, data):
     md = _md_sections((out / "report.md").read_text())
     p = _Sections()
     p.feed((out / "report.html").read_text())
-    assert sorted(md) == sorted(p.text) == list(range(1, 11))
+    assert sorted(md) == sorted(p.text) == list(range(1, 13))
     for c in data["claims"]:
         n = c["number"]
         for key, v in c["metrics"].items():
@@ -199,7 +201,7 @@ def test_full_length_claims():
     claims = [f(runs, a) for f in rp.CLAIMS]
     verdicts = [c.verdict for c in claims]
     assert verdicts == ["reproduced", "reproduced", "partly", "reproduced", "reproduced", "reproduced",
-                        "reproduced", "not reproduced", "not reproduced", "reproduced"]
+                        "reproduced", "not reproduced", "not reproduced", "reproduced", "not reproduced", "reproduced"]
     m = {c.number: {k: v.value for k, v in c.metrics.items()} for c in claims}
     assert m[2]["f_nat_spectrum_Hz"] == pytest.approx(84.34, rel=0.02)
     assert 0.76 < m[3]["ratio_psi_median"] < 0.81 and m[3]["best_tracker"] == "nutation_scaled"
@@ -221,6 +223,12 @@ def test_full_length_claims():
     assert m[10]["sliding_fraction_quarter"] == pytest.approx(0.379, abs=0.01)
     assert m[10]["end_exponent_toy"] == pytest.approx(2.004, abs=0.01)
     assert m[10]["end_exponent_rolling_toy"] == pytest.approx(2.022, abs=0.01)
+    # claims 11, 12: the free plate's modes: no lift-off before 0.5 deg, the modes at n |psi'|; E/2 the same pitch
+    assert m[11]["status"] == "theta_min" and m[11]["contact_lost_at_s"] is None
+    assert m[11]["min_N_after_startup_over_mg"] == pytest.approx(0.973, abs=0.005)
+    assert 0.99 < m[11]["mode_over_n_psi_min"] <= m[11]["mode_over_n_psi_max"] < 1.01
+    assert m[12]["rim_deflection_ratio"] == pytest.approx(2.03, abs=0.02)
+    assert abs(m[12]["pitch_ratio_worst"] - 1) < 0.005
 
 
 def test_the_claims_are_registered_functions_named_by_what_they_claim():
@@ -232,7 +240,7 @@ def test_the_claims_are_registered_functions_named_by_what_they_claim():
 
     names = [f.__name__ for f in rp.CLAIMS]
     assert names == [n for n, v in vars(claims_module).items() if v in rp.CLAIMS]
-    assert len(set(names)) == len(names) == 10
+    assert len(set(names)) == len(names) == 12
     assert not any(re.fullmatch(r"claim\d+", n) for n in names)
     assert "vibration_is_initiated" in names and "forced_frequency_tracks_contact_point" in names
     with pytest.raises(ValueError, match="registered twice"):

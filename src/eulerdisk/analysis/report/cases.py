@@ -28,6 +28,9 @@ REAL_DISKS = ("toy", "quarter")
 REAL_DISK_MU = 0.5
 END_FIT_DEG = (0.02, 0.5)
 ROLLING = {"contact.model": "rolling"}
+#: claims 11 and 12: the paper's case A and its softer disk with the free plate's modes (model.basis =
+#: free-plate, the modes up to (1,1); the regularised moment law, which that basis runs)
+FREE_PLATE = {"model.basis": "free-plate", "dissipation.sgn": "tanh"}
 
 
 def _coulomb(mu: float) -> dict[str, Any]:
@@ -38,7 +41,8 @@ def cases(quick: bool = False) -> list[Case]:
     """The runs: the paper's three cases, the pseudosteady case continued to theta = 0.01 deg
     (claim 8), a 1 s pseudosteady run with ``d1 = 0`` (to see what damps the bending mode,
     claim 2), the pseudosteady case with Coulomb contact for each of ``FRICTION_MUS`` (claim 9), and
-    the toy and the quarter, rolling and with Coulomb contact, to the end of their spin (claim 10).
+    the toy and the quarter, rolling and with Coulomb contact, to the end of their spin (claim 10), and
+    the pseudosteady case and its softer disk with the free plate's modes (claims 11 and 12).
     ``quick`` shortens every run (for tests and previews; the verdicts then mean little)."""
     if quick:
         return [
@@ -53,6 +57,10 @@ def cases(quick: bool = False) -> list[Case]:
                    f"claim 9: Coulomb contact, mu = {mu:g} (shortened)") for mu in FRICTION_MUS],
             *[Case(f"{d}_{m}", d, {**(ROLLING if m == "rolling" else _coulomb(REAL_DISK_MU)), "run.t_end": 2.0},
                    f"claim 10: the {d}, {m} contact (shortened)") for d in REAL_DISKS for m in ("rolling", "coulomb")],
+            Case("free_plate", "pseudosteady", {**FREE_PLATE, "run.t_end": 3.0},
+                 "claim 11: the free plate's modes (shortened)"),
+            Case("free_plate_soft", "pseudosteady-soft", {**FREE_PLATE, "run.t_end": 3.0},
+                 "claim 12: the softer disk with the free plate's modes (shortened)"),
         ]
     return [
         Case("pseudosteady", "pseudosteady", {}, "Figs 3-7, claims 1-5: the paper's Sec. III.A, 16 s"),
@@ -71,6 +79,10 @@ def cases(quick: bool = False) -> list[Case]:
                    "rolling (the paper's contact)" if m == "rolling" else f"Coulomb contact, mu = {REAL_DISK_MU:g} "
                    "(as the preset is)"))
           for d in REAL_DISKS for m in ("rolling", "coulomb")],
+        Case("free_plate", "pseudosteady", {**FREE_PLATE, "run.t_end": 40.0},
+             "claim 11: the pseudosteady case with the free plate's modes up to (1,1), to theta = 0.5 deg"),
+        Case("free_plate_soft", "pseudosteady-soft", FREE_PLATE,
+             "claim 12: the softer disk (Fig. 8) with the free plate's modes up to (1,1), 8 s"),
     ]
 
 

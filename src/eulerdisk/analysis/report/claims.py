@@ -734,3 +734,136 @@ def real_disks_slip_but_end_as_they_roll(runs: dict[str, Any], a: Analysis) -> C
                  "need |F_t|/N far above any material's mu).")
     c.key_metrics = tuple(f"{k}_{d}" for d in REAL_DISKS for k in ("slip_onset_s", "sliding_fraction", "end_exponent"))
     return c
+
+
+def _spectral_peak(t: np.ndarray, x: np.ndarray, a: float, b: float) -> float | None:
+    """The strongest line of ``x`` over ``[a, b]`` [Hz] (Hann window, zero padded x8, the log peak
+    interpolated by a parabola); None for too short a span."""
+    m = (t >= a) & (t <= b)
+    if m.sum() < 16:
+        return None
+    y = x[m] - x[m].mean()
+    dt = float(t[1] - t[0])
+    n = 1 << int(math.ceil(math.log2(y.size * 8)))
+    spec = np.abs(np.fft.rfft(y * np.hanning(y.size), n))
+    f = np.fft.rfftfreq(n, dt)
+    i = int(np.argmax(spec[1:-1])) + 1
+    lo, mid, hi = np.log(spec[i - 1:i + 2] + 1e-300)
+    den = lo - 2 * mid + hi
+    return float(f[i] + (0.5 * (lo - hi) / den if den != 0 else 0.0) * (f[1] - f[0]))
+
+
+def _windows(T: float) -> list[tuple[float, float]]:
+    """2 s windows after the modes' start-up ring-down (from 2 s), or the run's last 2 s if shorter."""
+    out = [(a, a + 2.0) for a in (2.0, 5.0) if a + 2.0 <= T]
+    return out or [(max(0.5, T - 2.0), T)]
+
+
+@register
+def contact_is_kept_with_the_rim_free_to_bend(runs: dict[str, Any], a: Analysis) -> Claim:
+    """Claim 11 (beyond the paper; docs/model.md sec. 10, 7 asked of a richer model, docs/modes.md): the
+    paper's case A with the free plate's modes up to (1,1), whose (2,0) pair moves the rim where the disk
+    touches the table: does the normal force reach zero before theta = 0.5 deg?"""
+    r, one = runs["free_plate"], runs["long"]
+    c = Claim(11, "7", "Loss of contact with the rim free to bend (beyond the paper)",
+              "The paper's support for the lift-off conjecture rests on a model whose one bending shape leaves the "
+              "rim undeformed; the free plate's lowest mode (2,0) moves the rim at the contact point.",
+              "The pseudosteady case with model.basis = free-plate (the modes up to (1,1): 7 coordinates, "
+              "dissipation.sgn = tanh), run until theta = 0.5 deg or N = 0 (status contact_lost): does N reach 0; "
+              "the smallest N after the modes' start-up (t >= 2 s: they start undeformed under the load and ring "
+              "down), its oscillation against the one-mode model's (claim 8's run, over the same span and theta >= "
+              "0.5 deg); each mode's frequency in the body frame against n |psi'| (2 s windows).",
+              "graded, as claim 8: N reaches 0 before theta = 0.5 deg: reproduced; the smallest N after the "
+              "start-up is <= 10 % of m g: partly; otherwise: not reproduced.")
+    ds, d1 = r.dataset, one.dataset
+    t, N, th = ds["t"].values, ds["normal_force"].values, np.degrees(ds["theta"].values)
+    mg = r.config.mass * r.config.gravity.g
+    lost = r.summary.get("status") == "contact_lost" or bool(np.any(N <= 0))
+    late = t >= 2.0
+    j = int(np.flatnonzero(late)[np.argmin(N[late])]) if late.any() else int(np.argmin(N))
+    c.add("status", str(r.summary.get("status")), "", "how the run ended")
+    c.add("t_end_s", float(t[-1]), "s", "end of the run")
+    c.add("theta_end_deg", float(th[-1]), "deg", "theta at the end")
+    c.add("contact_lost_at_s", float(t[np.argmax(N <= 0)]) if lost else None, "s", "N reaches 0 at t")
+    rel = c.add("min_N_after_startup_over_mg", float(N[j] / mg), "1", "smallest N / m g after the start-up (t >= 2 s)")
+    c.add("min_N_after_startup_theta_deg", float(th[j]), "deg", "at theta")
+    c.add("min_N_startup_over_mg", float(np.min(N[~late]) / mg) if (~late).any() else None, "1",
+          "smallest N / m g in the start-up (t < 2 s: the modes released undeformed)")
+    c.add("N_ptp_after_startup_over_mg", float(np.ptp(N[late]) / mg) if late.any() else None, "1",
+          "N peak-to-peak after the start-up / m g")
+    t1 = d1["t"].values
+    m1 = (t1 >= 2.0) & (t1 <= t[-1]) & (np.degrees(d1["theta"].values) >= 0.5)
+    c.add("one_mode_N_ptp_over_mg", float(np.ptp(d1["normal_force"].values[m1]) / mg) if m1.any() else None, "1",
+          "the paraboloid's N peak-to-peak over the same span / m g (claim 8's run)")
+    c.add("max_rim_deflection_mm", 1e3 * float(np.max(np.abs(ds["rim_deflection"].values[late]))) if late.any()
+          else None, "mm", "largest rim deflection at P after the start-up")
+    psi = np.abs(ds["psi_dot"].values) / (2 * math.pi)
+    ratios = []
+    for lo, hi in _windows(float(t[-1])):
+        w = (t >= lo) & (t <= hi)
+        for n, name in ((2, "q_2_0_cos"), (3, "q_3_0_cos"), (1, "q_1_1_cos")):
+            f = _spectral_peak(t, ds[name].values, lo, hi)
+            if f is not None:
+                ratios.append(f / (n * float(psi[w].mean())))
+    c.add("mode_over_n_psi_min", min(ratios) if ratios else None, "1", "each mode's frequency / (n |psi'|): least")
+    c.add("mode_over_n_psi_max", max(ratios) if ratios else None, "1", "each mode's frequency / (n |psi'|): most")
+    c.add("first_order_warnings", sum("first-order" in w for w in r.summary.get("model_warnings") or []), "",
+          "runs' warnings that the first-order contact left its range")
+    c.conditions = [("N reaches 0 before theta = 0.5 deg", lost),
+                    ("smallest N after the start-up <= 10 % of m g", rel <= 0.1)]
+    c.verdict = REPRODUCED if lost else (PARTLY if rel <= 0.1 else NOT_REPRODUCED)
+    if lost:
+        c.finding = (f"With the rim free to bend the normal force reaches zero at t = "
+                     f"{fmt(c.metrics['contact_lost_at_s'].value)} s.")
+    else:
+        c.finding = (f"Not with the rim free to bend either: to theta = {fmt(th[-1])} deg (t = {fmt(t[-1])} s) the "
+                     f"normal force stays above {fmt(rel)} m g after the modes' start-up; it oscillates by "
+                     f"{fmt(100 * c.metrics['N_ptp_after_startup_over_mg'].value)} % of m g peak-to-peak (the "
+                     f"one-mode model: {fmt(100 * (c.metrics['one_mode_N_ptp_over_mg'].value or float('nan')))} %). "
+                     f"The modes follow the load that travels round the rim (their frequencies are "
+                     f"{fmt(c.metrics['mode_over_n_psi_min'].value)}-{fmt(c.metrics['mode_over_n_psi_max'].value)} "
+                     f"x n |psi'|, far below their own), bending the rim at P by up to "
+                     f"{fmt(c.metrics['max_rim_deflection_mm'].value)} mm, instead of ringing; only the start-up "
+                     f"from the undeformed disk dips to {fmt(c.metrics['min_N_startup_over_mg'].value)} m g.")
+    c.key_metrics = ("status", "theta_end_deg", "min_N_after_startup_over_mg", "N_ptp_after_startup_over_mg")
+    return c
+
+
+@register
+def softer_disk_with_the_free_plate_keeps_its_pitch(runs: dict[str, Any], a: Analysis) -> Claim:
+    """Claim 12 (beyond the paper; docs/model.md sec. 10, 5 asked of the free plate's modes): E halved."""
+    stiff, soft = runs["free_plate"], runs["free_plate_soft"]
+    c = Claim(12, "5", "Halving E with the rim free to bend: louder, same pitch (beyond the paper)",
+              "Fig. 8 (E halved): the vibration grows, the forced frequency stays; asked again of the free plate's "
+              "modes, whose forced frequencies are n |psi'|.",
+              "Both runs with model.basis = free-plate (modes up to (1,1), sgn = tanh): the (2,0) mode's frequency "
+              "(spectral peak of q_2_0_cos) in 2 s windows after the start-up, soft / stiff; the largest rim "
+              "deflection at P after the start-up, soft / stiff.",
+              "(a) the vibration grows: rim deflection ratio >= 1.2; (b) the pitch is unchanged: the (2,0) "
+              "frequency ratio within 2 % of 1 in every window.")
+    T = min(float(stiff.dataset["t"].values[-1]), float(soft.dataset["t"].values[-1]))
+    freq_ratios = []
+    for lo, hi in _windows(T):
+        f1 = _spectral_peak(stiff.dataset["t"].values, stiff.dataset["q_2_0_cos"].values, lo, hi)
+        f2 = _spectral_peak(soft.dataset["t"].values, soft.dataset["q_2_0_cos"].values, lo, hi)
+        if f1 and f2:
+            freq_ratios.append(f2 / f1)
+            c.add(f"q20_stiff_Hz_{lo:g}", f1, "Hz", f"(2,0) frequency, E = 193 GPa, {lo:g}-{hi:g} s")
+            c.add(f"q20_soft_Hz_{lo:g}", f2, "Hz", f"(2,0) frequency, E = 96.5 GPa, {lo:g}-{hi:g} s")
+    amp = {}
+    for name, rr in (("stiff", stiff), ("soft", soft)):
+        t = rr.dataset["t"].values
+        m = (t >= min(2.0, 0.5 * T)) & (t <= T)
+        amp[name] = float(np.max(np.abs(rr.dataset["rim_deflection"].values[m])))
+    ar = c.add("rim_deflection_ratio", amp["soft"] / amp["stiff"], "1", "largest rim deflection at P, soft / stiff")
+    worst = c.add("pitch_ratio_worst", max(freq_ratios, key=lambda q: abs(q - 1)) if freq_ratios else None, "1",
+                  "(2,0) frequency soft / stiff: the farthest from 1")
+    c.add("soft_t_end_s", float(soft.dataset["t"].values[-1]), "s", "end of the softer disk's run")
+    c.conditions = [("(a) rim deflection ratio >= 1.2", ar >= 1.2),
+                    ("(b) (2,0) frequency ratio within 2 % of 1", worst is not None and abs(worst - 1) <= 0.02)]
+    c.verdict = verdict_from(c.conditions)
+    c.finding = (f"With E halved the rim at P bends {fmt(ar)}x as much and the (2,0) mode's frequency is the same "
+                 f"(ratio {fmt(worst)} at the farthest): the modes' pitch is n |psi'|, set by the rolling, as the "
+                 f"paper found for its one mode.")
+    c.key_metrics = ("rim_deflection_ratio", "pitch_ratio_worst")
+    return c

@@ -53,6 +53,9 @@ def analyse(runs: dict[str, Any]) -> Analysis:
 
     f_nat = {}
     for name, r in runs.items():
+        if r.config.model.basis != "paraboloid":  # several modes (claims 11, 12): no one w1 frequency
+            f_nat[name] = None
+            continue
         m = linear_modes(r.config)  # no bending mode for a rigid or quasi-static disk (claim 10's)
         f_nat[name] = m.bending / (2 * math.pi) if m.bending is not None else None
     cfg = runs["pseudosteady"].config
