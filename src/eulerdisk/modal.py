@@ -18,7 +18,7 @@ from eulerdisk.assumptions import model_warnings
 from eulerdisk.basis import Basis, build_basis, kernel_parameters
 from eulerdisk.config import Config, ConfigError
 from eulerdisk.core import modal as KM
-from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result
+from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result, dataset_attributes
 
 __all__ = ["FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "check_supported", "integrate_modal", "outputs",
            "result_from_samples", "simulate_free_plate"]
@@ -230,20 +230,8 @@ def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counte
     coords = {"t": Column(("t",), np.asarray(t, dtype=float), {"units": "s", "long_name": "time"})}
     ds = Columns(cols, coords)
     summary = _summary(cfg, basis, ds, status, message, counters, wall)
-    ds.attrs.update({
-        "title": "eulerdisk simulation",
-        "config": cfg.to_toml(),
-        "k_per_s": cfg.k_per_s,
-        "k_definition": "k = sqrt(nu E / (rho c R)) (docs/model.md sec. 7)",
-        "status": summary["status"],
-        "message": summary["message"],
-        "method": "dop853",
-        "basis": basis.kind,
-        "basis_coordinates": " ".join(basis.names),
-        "eulerdisk_version": __version__,
-        "Conventions": "CF-1.8",
-        "references": "R. Villanueva and M. Epstein, Vibrations of Euler's disk, Phys. Rev. E 71, 066609 (2005)",
-    })
+    ds.attrs.update(dataset_attributes(cfg, summary, "dop853"))
+    ds.attrs.update({"basis": basis.kind, "basis_coordinates": " ".join(basis.names)})
     return Result._from_columns(ds, summary, cfg)
 
 

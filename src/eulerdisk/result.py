@@ -359,18 +359,7 @@ class Result:
                 attrs.update(flag_values=np.array(values, dtype=np.int8), flag_meanings=meanings)
             ds[name] = Column(("event",), ev[name], attrs)
         summary = _summary(cfg, raw, ds, col["contact_height_residual"], col["contact_velocity_residual"])
-        ds.attrs.update({
-            "title": "eulerdisk simulation",
-            "config": cfg.to_toml(),
-            "k_per_s": cfg.k_per_s,
-            "k_definition": "k = sqrt(nu E / (rho c R)) (docs/model.md sec. 7)",
-            "status": summary["status"],
-            "message": summary["message"],
-            "method": raw.method,
-            "eulerdisk_version": __version__,
-            "Conventions": "CF-1.8",
-            "references": "R. Villanueva and M. Epstein, Vibrations of Euler's disk, Phys. Rev. E 71, 066609 (2005)",
-        })
+        ds.attrs.update(dataset_attributes(cfg, summary, raw.method))
         return cls._from_columns(ds, summary, cfg)
 
     @classmethod
@@ -428,6 +417,23 @@ PRECISION_WORDS = {
                "6.0e-8, e.g. 6e-4 rad on phi = 1e4 rad, and energy + dissipated read back only to ~1e-7 of the "
                "energy); t, the event times and the summary keep float64",
 }
+
+
+def dataset_attributes(cfg: Config, summary: dict[str, Any], method: str) -> dict[str, Any]:
+    """The global attributes of a run's Dataset: the resolved config, ``k``, the status, the method,
+    the version and the references (CF-1.8)."""
+    return {
+        "title": "eulerdisk simulation",
+        "config": cfg.to_toml(),
+        "k_per_s": cfg.k_per_s,
+        "k_definition": "k = sqrt(nu E / (rho c R)) (docs/model.md sec. 7)",
+        "status": summary["status"],
+        "message": summary["message"],
+        "method": method,
+        "eulerdisk_version": __version__,
+        "Conventions": "CF-1.8",
+        "references": "R. Villanueva and M. Epstein, Vibrations of Euler's disk, Phys. Rev. E 71, 066609 (2005)",
+    }
 
 
 def netcdf_encoding(ds, precision: str = "float64") -> dict[str, dict[str, Any]]:

@@ -43,8 +43,8 @@ import math
 import numba
 import numpy as np
 
-from eulerdisk.core import _dop853_tables as _dop
 from eulerdisk.core._sgn import sgn_treated
+from eulerdisk.core.integrate import DOP_A, DOP_A_EXTRA, DOP_B, DOP_D, DOP_E3, DOP_E5, _dense_eval
 from eulerdisk.core.linalg import _solve_spd
 
 #: the parameter vector ``pm``
@@ -381,26 +381,6 @@ def energy(y, pm, shapes):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _dense(F, y_old, x, out):
-    n = y_old.shape[0]
-    for c in range(n):
-        out[c] = 0.0
-    nF = F.shape[0]
-    for i in range(nF):
-        row = nF - 1 - i
-        for c in range(n):
-            out[c] += F[row, c]
-        if i % 2 == 0:
-            for c in range(n):
-                out[c] *= x
-        else:
-            for c in range(n):
-                out[c] *= 1.0 - x
-    for c in range(n):
-        out[c] += y_old[c]
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _event_values(y, info, k, theta_min, g_ev):
     g_ev[0] = y[3] - theta_min
     g_ev[1] = info[I_FORCE + 2]  # the normal force
@@ -527,7 +507,7 @@ def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol
                 hi = 1.0
                 for _ in range(60):
                     mid = 0.5 * (lo + hi)
-                    _dense(F, y, mid, ytmp)
+                    _dense_eval(F, y, mid, ytmp)
                     rhs(ytmp, pm, shapes, ftmp, info)
                     counters[0] += 1
                     val = ytmp[3] - theta_min if e == 0 else info[I_FORCE + 2]
@@ -542,11 +522,11 @@ def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol
         t_lim = min(t_new, t_event)
         while n_out < out_t.shape[0] and n_out * out_dt <= t_lim:
             ts = n_out * out_dt
-            _dense(F, y, (ts - t) / hh, out_y[n_out])
+            _dense_eval(F, y, (ts - t) / hh, out_y[n_out])
             out_t[n_out] = ts
             n_out += 1
         if status != RUNNING:
-            _dense(F, y, (t_event - t) / hh, ytmp)
+            _dense_eval(F, y, (t_event - t) / hh, ytmp)
             for c in range(n):
                 y[c] = ytmp[c]
             rhs(y, pm, shapes, f, info)
@@ -570,9 +550,7 @@ def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol
 
 
 #: the DOP853 tables as the loop takes them
-TABLES = (np.ascontiguousarray(_dop.A[: _dop.N_STAGES, : _dop.N_STAGES]), np.ascontiguousarray(_dop.B),
-          np.ascontiguousarray(_dop.E3), np.ascontiguousarray(_dop.E5), np.ascontiguousarray(_dop.D),
-          np.ascontiguousarray(_dop.A_EXTRA))
+TABLES = (DOP_A, DOP_B, DOP_E3, DOP_E5, DOP_D, DOP_A_EXTRA)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
