@@ -20,7 +20,8 @@ from eulerdisk.config import Config, ConfigError
 from eulerdisk.core import modal as KM
 from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result, dataset_attributes
 
-__all__ = ["FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "check_supported", "integrate_modal", "outputs",
+__all__ = ["EXPLICIT_STEP_BUDGET", "FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "check_explicit_cost", "check_supported",
+           "integrate_modal", "outputs",
            "result_from_samples", "simulate_free_plate"]
 
 STATUS = {KM.COMPLETED: "completed", KM.THETA_MIN: "theta_min", KM.CONTACT_LOST: "contact_lost",
@@ -75,6 +76,26 @@ def check_supported(cfg: Config) -> None:
     if cfg.initial.w1 != 0 or cfg.initial.w1_dot != 0:
         raise ConfigError("initial.w1", "the paraboloid's initial bending is not a free-plate coordinate; "
                                         "allowed: 0 with model.basis = free-plate (the modes start at rest)")
+
+
+#: the most explicit steps a free-plate run may need (``simulation.EXPLICIT_STEP_BUDGET``'s value): DOP853
+#: is stable for ``h omega < ~3.3``, so the fastest mode sets a floor on the steps
+EXPLICIT_STEP_BUDGET = 2.0e6
+
+
+def check_explicit_cost(cfg: Config, basis: Basis) -> None:
+    """ConfigError (``run.t_end``) when the basis's fastest mode would need more than
+    ``EXPLICIT_STEP_BUDGET`` explicit steps: stiff disks (the toy's modes ring at 12-45 kHz) need the
+    quasi-static reduction of the modes, which is not built for this basis."""
+    omega = 2.0 * math.pi * max(basis.frequencies_hz)
+    steps = cfg.run.t_end * omega / 3.3
+    if steps > EXPLICIT_STEP_BUDGET:
+        t_max = EXPLICIT_STEP_BUDGET * 3.3 / omega
+        f_max = max(basis.frequencies_hz)
+        raise ConfigError("run.t_end", f"{cfg.run.t_end:g} s with the free-plate modes up to {f_max:.4g} Hz needs "
+                                       f"~{steps:.2g} explicit steps; allowed: <= {t_max:.3g} s (or fewer modes: "
+                                       f"model.n_modes); the quasi-static reduction of the modes for stiff disks is "
+                                       f"not built")
 
 
 def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None):
@@ -180,6 +201,7 @@ def simulate_free_plate(cfg: Config, y0: np.ndarray, progress_bar=None) -> Resul
     :class:`~eulerdisk.Result` (see the module). ``eulerdisk.simulate`` calls it."""
     check_supported(cfg)
     basis = build_basis(cfg)
+    check_explicit_cost(cfg, basis)
     t, Y, status, message, counters, wall = integrate_modal(cfg, basis, y0, progress_bar)
     return result_from_samples(cfg, basis, t, Y, status, message, counters, wall)
 
