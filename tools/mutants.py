@@ -7,7 +7,9 @@ of ``src/eulerdisk/model/``.  For each one this script
    applies the patch there (the patch must match exactly once in the pristine source, so a
    refactor of ``model/`` makes the script fail loudly instead of silently testing nothing);
 2. regenerates the numeric kernels in the copy (``python -m eulerdisk.codegen`` with the copy
-   first on ``PYTHONPATH``: the generator writes ``core/_generated.py`` next to itself);
+   first on ``PYTHONPATH``: the generator writes ``core/_generated.py`` next to itself); skipped for a
+   mutant of a file outside ``model/`` (``../core/...``, ``../plate.py``, ``../basis.py``), which cannot
+   change the generated kernels;
 3. runs the physics test modules against the copy in a subprocess (``PYTHONPATH`` = the copy,
    ``NUMBA_CACHE_DIR`` = a directory of that mutant only, so no compiled mutant ever reaches
    the real caches), and records from pytest's JUnit XML which tests failed: the killers.

@@ -60,7 +60,8 @@ I_W = 4  # rim deflection at P [m]
 I_WA = 5  # its slope along the rim, d W / d alpha [m/rad]
 I_SHIFT = 6  # the contact point's shift along the rim, R delta [m]
 I_SECOND = 7  # the neglected second-order gap term, W_a^2 cos^2 / (2 R sin theta) [m]
-N_INFO = 8
+I_V1 = 8  # the centre's velocity r1' = rho x omega - W' a3 (3 entries) [m/s]
+N_INFO = 11
 
 # run status
 RUNNING, COMPLETED, THETA_MIN, CONTACT_LOST, FAILED = 0, 1, 2, 3, 5
@@ -120,7 +121,8 @@ def rim_coefficient(psi, shape_row):
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def accelerations(y, pm, shapes, ud, info):
     """The reduced equations at the state ``y``: ``ud`` = ``u' = (phi'', theta'', psi'', q'')``,
-    ``info`` (:data:`N_INFO`): the contact force, the dissipated power, the rim deflection at P."""
+    ``info`` (:data:`N_INFO`): the contact force, the dissipated power, the rim deflection at P and
+    the centre's velocity (so that :func:`rhs` does not build the rolling condition twice)."""
     k = shapes.shape[0]
     nu = 3 + k
     m = pm[PM_M]
@@ -286,6 +288,9 @@ def accelerations(y, pm, shapes, ud, info):
     info[I_WA] = Wa
     info[I_SHIFT] = -Wa * cot
     info[I_SECOND] = Wa * Wa * cth * cth / (2.0 * R * sth)
+    _cross(rho, om, tmp)  # r1' = rho x omega - W' a3 (the rolling condition, as centre_velocity)
+    for i in range(3):
+        info[I_V1 + i] = tmp[i] - Wd * a3[i]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -326,9 +331,8 @@ def rhs(y, pm, shapes, dy, info):
     nu = 3 + k
     ud = np.empty(nu)
     accelerations(y, pm, shapes, ud, info)
-    vx, vy, _ = centre_velocity(y, pm, shapes)
-    dy[0] = vx
-    dy[1] = vy
+    dy[0] = info[I_V1]
+    dy[1] = info[I_V1 + 1]
     for j in range(nu):
         dy[2 + j] = y[5 + k + j]
         dy[5 + k + j] = ud[j]
@@ -568,10 +572,8 @@ def sample_outputs(Y, pm, shapes, out):
         out[i, 4] = info[I_WA]
         out[i, 5] = info[I_SHIFT]
         out[i, 6] = info[I_SECOND]
-        vx, vy, vz = centre_velocity(y, pm, shapes)
-        out[i, 7] = vx
-        out[i, 8] = vy
-        out[i, 9] = vz
+        for c in range(3):
+            out[i, 7 + c] = info[I_V1 + c]
         T, V = energy(y, pm, shapes)
         out[i, 10] = T
         out[i, 11] = V
