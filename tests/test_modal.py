@@ -449,20 +449,21 @@ def test_the_first_order_contact_neglects_a_second_order_gap():
 
 
 # ------------------------------------------------------------------ configuration and result
-def test_a_stiff_disk_with_the_free_plate_is_refused_before_it_starts():
-    """The toy's modes ring at 12-45 kHz: its 300 s spin would take ~3e7 explicit steps; the run is
-    refused with one line naming run.t_end and the longest span that fits (the quasi-static
-    reduction of the modes is not built), and that span is accepted."""
+def test_a_stiff_disk_with_the_modes_integrated_is_refused_before_it_starts():
+    """The toy's modes ring at 12-45 kHz: its 300 s spin would take ~3e7 explicit steps; with
+    solver.method = dop853 the run is refused with one line naming run.t_end, the longest span that
+    fits and the quasi-static reduction (auto's choice for it: tests/test_modal_quasistatic.py), and
+    that span is accepted."""
     from eulerdisk.modal import EXPLICIT_STEP_BUDGET, check_explicit_cost
 
     cfg = load_preset("toy").replace({"model.basis": "free-plate", "dissipation.sgn": "tanh",
                                       "contact.model": "rolling", "dissipation.model": "constant_moment",
                                       "dissipation.rolling_mu1": 0.0, "dissipation.rolling_mu2": 0.0,
-                                      "dissipation.rolling_mu3": 0.0})
+                                      "dissipation.rolling_mu3": 0.0, "solver.method": "dop853"})
     basis = build_basis(cfg)
     with pytest.raises(ConfigError) as err:
         check_explicit_cost(cfg, basis)
-    assert err.value.field == "run.t_end" and "not built" in str(err.value)
+    assert err.value.field == "run.t_end" and "solver.method = quasistatic" in str(err.value)
     t_max = EXPLICIT_STEP_BUDGET * 3.3 / (2 * math.pi * max(basis.frequencies_hz))
     check_explicit_cost(cfg.replace({"run.t_end": 0.99 * t_max}), basis)
     check_explicit_cost(_free(4), build_basis(_free(4)))  # the paper's disk: ~6e3 steps

@@ -55,6 +55,7 @@ MODEL = Path("src/eulerdisk/model")
 #: the physics test modules run against every mutant, the fast and broad ones first (with
 #: ``--first-killer`` a mutant stops at its first failure); measured times in docs/mutants.md
 TEST_MODULES = (
+    "tests/test_modal_quasistatic.py",
     "tests/test_modal.py",
     "tests/test_plate.py",
     "tests/test_stick.py",
@@ -78,12 +79,15 @@ FULL_ONLY_TESTS = ("tests/test_solver.py::test_radau_agrees_with_dop853_on_a_sti
 FULL_EXTRA_MODULES = ("tests/test_radau.py",)
 #: modules that check only these model files, symbolically (no kernels): not run for mutants of
 #: other files, which they cannot see (test_model imports model.kinematics and model.energies only)
+#: test_modal_quasistatic checks the quasi-static reduction of the free plate's modes (core/outputs.py's
+#: quasi_static_modal), run first for that file's mutants;
 #: test_modal checks the floating-frame kernel of several modes (core/modal.py, basis.py), run first
 #: for their mutants; test_plate checks the free plate's modes (plate.py);
 #: test_stick checks the exact moment law, whose numerics are core/stick.py's and, in sliding,
 #: core/free.py's (the other mutants are regularised-law mistakes it cannot see, and it is first
 #: so that its mutants die at once)
-ONLY_FOR_FILES = {"tests/test_modal.py": ("../core/modal.py", "../basis.py"),
+ONLY_FOR_FILES = {"tests/test_modal_quasistatic.py": ("../core/outputs.py",),
+                  "tests/test_modal.py": ("../core/modal.py", "../basis.py"),
                   "tests/test_plate.py": ("../plate.py",),
                   "tests/test_model.py": ("kinematics.py", "energies.py"),
                   "tests/test_stick.py": ("../core/stick.py", "../core/free.py")}
@@ -253,6 +257,14 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("basis_stiffness_in_hertz", "../basis.py",
            "K = mass * mode.omega**2", "K = 4.0 * mass * mode.omega**2",
            "free-plate basis: each mode's stiffness four times too large (its frequency doubled)"),
+    Mutant("quasi_static_modal_load_normal_only", "../core/outputs.py",
+           "    load = fx * math.sin(phi) * st - fy * math.cos(phi) * st + fz * math.cos(theta)\n",
+           "    load = fz * math.cos(theta)\n",
+           "quasi-static modes: the friction's part of the contact force's load along the disk's normal lost"),
+    Mutant("quasi_static_modal_rate_reversed", "../core/outputs.py",
+           "            QD[i, j] = 0.5 * (plus[j] - minus[j]) / dt\n",
+           "            QD[i, j] = 0.5 * (minus[j] - plus[j]) / dt\n",
+           "quasi-static modes: the rolling samples' rates of the coordinates with the wrong sign"),
     Mutant("stick_omega2_axis_sign", "../core/stick.py",
            "B[2, 1] = -sth  # omega_2", "B[2, 1] = sth  # omega_2",
            "exact moment law: the moment about e2 acts on psi with the wrong sign (it drives the rolling "

@@ -118,7 +118,7 @@ def model_warnings(cfg: Config, ds, raw_method: str) -> list[str]:
     line = thin_plate_problem(cfg)
     if line:
         out.append(line)
-    if raw_method == "quasistatic":
+    if raw_method == "quasistatic" and cfg.model.basis != "free-plate":  # the plate's modes: eulerdisk.modal
         line = _quasistatic_warning(cfg, t, np.asarray(ds["phi_dot"].values, dtype=float))
         if line:
             out.append(line)

@@ -21,8 +21,8 @@ from eulerdisk.core import modal as KM
 from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result, dataset_attributes
 
 __all__ = ["EXPLICIT_STEP_BUDGET", "FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "check_explicit_cost", "check_supported",
-           "integrate_modal", "outputs",
-           "result_from_samples", "simulate_free_plate"]
+           "choose_method", "explicit_steps", "integrate_modal", "outputs", "quasi_static_result",
+           "quasistatic_modal_warning", "result_from_samples", "simulate_free_plate"]
 
 STATUS = {KM.COMPLETED: "completed", KM.THETA_MIN: "theta_min", KM.CONTACT_LOST: "contact_lost",
           KM.FAILED: "failed"}
@@ -51,31 +51,43 @@ def _initial_state(cfg: Config, basis: Basis, y0: np.ndarray) -> np.ndarray:
     return y
 
 
-def check_supported(cfg: Config) -> None:
-    """The free-plate run's scope: ConfigError naming the first field outside it."""
+def check_supported(cfg: Config, method: str | None = None) -> None:
+    """The free-plate run's scope: ConfigError naming the first field outside it. ``method``: the
+    method that will run (:func:`choose_method`; found here if not given). The quasi-static reduction
+    integrates the rigid disk, so it takes every contact model, moment law and dissipation model the
+    rigid disk takes (the dissipative moments act on the floating frame and load no mode, as in the
+    integrated route); the modes integrated (``dop853``) take the rolling contact, the smooth moment
+    laws and the constant moment."""
     if cfg.model.basis != "free-plate":
         return
-    if cfg.contact.model != "rolling":
-        raise ConfigError("contact.model", f"{cfg.contact.model!r} is not built for model.basis = free-plate; "
-                                           f"allowed: rolling (its lift-off ends the run, status contact_lost)")
-    if cfg.dissipation.sgn not in ("tanh", "algebraic"):
-        raise ConfigError("dissipation.sgn", f"{cfg.dissipation.sgn!r} (the set-valued law) is not built for "
-                                             f"model.basis = free-plate; allowed: tanh, algebraic")
-    if cfg.dissipation.model != "constant_moment":
-        raise ConfigError("dissipation.model", f"{cfg.dissipation.model!r} is not built for model.basis = "
-                                               f"free-plate; allowed: constant_moment")
+    if cfg.solver.method not in ("auto", "dop853", "quasistatic"):
+        raise ConfigError("solver.method", f"{cfg.solver.method!r} is not built for model.basis = free-plate; "
+                                           f"allowed: auto, dop853, quasistatic")
     if cfg.model.rigid:
         raise ConfigError("model.rigid", "true contradicts model.basis = free-plate; allowed: false "
                                          "(the rigid disk is model.basis = paraboloid with model.rigid = true)")
-    if cfg.solver.method not in ("auto", "dop853"):
-        raise ConfigError("solver.method", f"{cfg.solver.method!r} is not built for model.basis = free-plate; "
-                                           f"allowed: auto, dop853")
     if not 0.0 <= cfg.disk.poisson_ratio < 0.5:
         raise ConfigError("disk.poisson_ratio", f"{cfg.disk.poisson_ratio!r} with model.basis = free-plate; "
                                                 f"allowed: in [0, 0.5)")
     if cfg.initial.w1 != 0 or cfg.initial.w1_dot != 0:
         raise ConfigError("initial.w1", "the paraboloid's initial bending is not a free-plate coordinate; "
                                         "allowed: 0 with model.basis = free-plate (the modes start at rest)")
+    if method is None:
+        method = choose_method(cfg, build_basis(cfg))
+    if method == "quasistatic":
+        return
+    if cfg.contact.model != "rolling":
+        raise ConfigError("contact.model", f"{cfg.contact.model!r} is not built for model.basis = free-plate with "
+                                           f"the modes integrated; allowed: rolling (its lift-off ends the run, "
+                                           f"status contact_lost), or solver.method = quasistatic")
+    if cfg.dissipation.sgn not in ("tanh", "algebraic"):
+        raise ConfigError("dissipation.sgn", f"{cfg.dissipation.sgn!r} (the set-valued law) is not built for "
+                                             f"model.basis = free-plate with the modes integrated; allowed: tanh, "
+                                             f"algebraic (or solver.method = quasistatic)")
+    if cfg.dissipation.model != "constant_moment":
+        raise ConfigError("dissipation.model", f"{cfg.dissipation.model!r} is not built for model.basis = "
+                                               f"free-plate with the modes integrated; allowed: constant_moment (or "
+                                               f"solver.method = quasistatic)")
 
 
 #: the most explicit steps a free-plate run may need (``simulation.EXPLICIT_STEP_BUDGET``'s value): DOP853
@@ -83,19 +95,31 @@ def check_supported(cfg: Config) -> None:
 EXPLICIT_STEP_BUDGET = 2.0e6
 
 
+def explicit_steps(cfg: Config, basis: Basis) -> float:
+    """The explicit steps the basis's fastest mode needs over ``run.t_end`` (DOP853: ``h omega < ~3.3``)."""
+    return cfg.run.t_end * 2.0 * math.pi * max(basis.frequencies_hz) / 3.3
+
+
+def choose_method(cfg: Config, basis: Basis) -> str:
+    """``solver.method = "auto"``: DOP853 with every mode integrated unless that needs more than
+    ``EXPLICIT_STEP_BUDGET`` steps (the stiff small disks), then the quasi-static reduction of the modes."""
+    if cfg.solver.method != "auto":
+        return cfg.solver.method
+    return "quasistatic" if explicit_steps(cfg, basis) > EXPLICIT_STEP_BUDGET else "dop853"
+
+
 def check_explicit_cost(cfg: Config, basis: Basis) -> None:
-    """ConfigError (``run.t_end``) when the basis's fastest mode would need more than
-    ``EXPLICIT_STEP_BUDGET`` explicit steps: stiff disks (the toy's modes ring at 12-45 kHz) need the
-    quasi-static reduction of the modes, which is not built for this basis."""
-    omega = 2.0 * math.pi * max(basis.frequencies_hz)
-    steps = cfg.run.t_end * omega / 3.3
+    """ConfigError (``run.t_end``) when ``solver.method = "dop853"`` and the basis's fastest mode would
+    need more than ``EXPLICIT_STEP_BUDGET`` explicit steps (the toy's modes ring at 12-45 kHz): such disks
+    take the quasi-static reduction of the modes (``solver.method = "quasistatic"``, or ``auto``)."""
+    steps = explicit_steps(cfg, basis)
     if steps > EXPLICIT_STEP_BUDGET:
-        t_max = EXPLICIT_STEP_BUDGET * 3.3 / omega
         f_max = max(basis.frequencies_hz)
+        t_max = EXPLICIT_STEP_BUDGET * 3.3 / (2.0 * math.pi * f_max)
         raise ConfigError("run.t_end", f"{cfg.run.t_end:g} s with the free-plate modes up to {f_max:.4g} Hz needs "
-                                       f"~{steps:.2g} explicit steps; allowed: <= {t_max:.3g} s (or fewer modes: "
-                                       f"model.n_modes); the quasi-static reduction of the modes for stiff disks is "
-                                       f"not built")
+                                       f"~{steps:.2g} explicit steps; allowed: <= {t_max:.3g} s with solver.method = "
+                                       f"dop853 (or fewer modes: model.n_modes; or solver.method = quasistatic, "
+                                       f"the modes' quasi-static reduction, auto's choice for such a disk)")
 
 
 def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None):
@@ -197,13 +221,131 @@ class _NoProgress:
 
 
 def simulate_free_plate(cfg: Config, y0: np.ndarray, progress_bar=None) -> Result:
-    """The run of ``model.basis = "free-plate"`` from the rigid disk's initial state ``y0``: a
-    :class:`~eulerdisk.Result` (see the module). ``eulerdisk.simulate`` calls it."""
-    check_supported(cfg)
+    """The run of ``model.basis = "free-plate"`` with every mode integrated (DOP853) from the rigid
+    disk's initial state ``y0``: a :class:`~eulerdisk.Result` (see the module). ``eulerdisk.simulate``
+    calls it, or :func:`quasi_static_result` when :func:`choose_method` says ``quasistatic``."""
     basis = build_basis(cfg)
+    check_supported(cfg, "dop853")
     check_explicit_cost(cfg, basis)
     t, Y, status, message, counters, wall = integrate_modal(cfg, basis, y0, progress_bar)
     return result_from_samples(cfg, basis, t, Y, status, message, counters, wall)
+
+
+def quasi_static_result(cfg: Config, raw) -> Result:
+    """The free-plate Result of the quasi-static reduction of every mode: ``raw`` is the rigid disk's
+    run (``simulation.RawRun``, rigid); each coordinate takes the value that balances its load at each
+    sample (``core.outputs.quasi_static_modal``: the contact force at the rim point P), its rate the
+    derivative of that along the rigid motion. The rigid run's variables are kept (their residuals are
+    the rigid kernel's, measured); the modes' feedback on the motion (order ``W / R``) and their own
+    vibration are dropped (docs/modes.md)."""
+    from eulerdisk.config import parameter_vector
+    from eulerdisk.core.outputs import quasi_static_free_modal, quasi_static_modal
+
+    basis = build_basis(cfg)
+    k = basis.k
+    shapes = np.ascontiguousarray(basis.shapes)
+    t0 = time.perf_counter()
+    n = raw.t.size
+    Q = np.zeros((n, k))
+    QD = np.zeros((n, k))
+    if n:
+        p = parameter_vector(cfg)
+        states = np.ascontiguousarray(raw.y)
+        # the exact law's moment modes of each sample (simulation.moment_modes), zeros otherwise
+        modes = np.zeros((n, 3)) if raw.moment_modes is None else np.ascontiguousarray(raw.moment_modes, dtype=float)
+        quasi_static_modal(states, p, modes, shapes, Q, QD)
+        c = raw.contact
+        if c is not None and np.any(c["state"] != 0):
+            YF = np.column_stack([states[:, 0], states[:, 1], c["free"][:, 0], states[:, 2:6], c["free"][:, 1:4],
+                                  states[:, 6:10]])
+            quasi_static_free_modal(np.ascontiguousarray(YF), c["state"], np.ascontiguousarray(c["slip_dir"]), p,
+                                    modes, shapes, Q, QD)
+    raw.rigid = True
+    raw.method = "quasistatic"
+    raw.wall_s += time.perf_counter() - t0
+    res = Result.from_raw(cfg, raw)
+    ds = res.columns
+    for name in ("w1", "w1_dot"):
+        ds.data_vars.pop(name, None)
+    R = cfg.disk.radius
+    theta = ds["theta"].values
+    alpha = -0.5 * math.pi - ds["psi"].values
+    rim = np.zeros((n, 2))  # W, W_a
+    for j in range(k):
+        nn, r = shapes[j, KM.SHAPE_N], shapes[j, KM.SHAPE_RIM]
+        c, c1 = ((np.cos(nn * alpha), -nn * np.sin(nn * alpha)) if shapes[j, KM.SHAPE_MEMBER] < 0.5
+                 else (np.sin(nn * alpha), nn * np.cos(nn * alpha)))
+        rim[:, 0] += r * c * Q[:, j]
+        rim[:, 1] += r * c1 * Q[:, j]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shift = -rim[:, 1] * np.cos(theta) / np.sin(theta)
+        second = rim[:, 1] ** 2 * np.cos(theta) ** 2 / (2.0 * R * np.sin(theta))
+    strain = 0.5 * shapes[:, KM.SHAPE_STIFFNESS] * Q**2
+    modal_kinetic = 0.5 * (shapes[:, KM.SHAPE_MASS] * QD**2).sum(axis=1)
+
+    def put(name, values, units=None, long_name=None):
+        u, ln = VARIABLES.get(name, MODAL_VARIABLES.get(name, (units, long_name)))
+        ds[name] = Column(("t",), np.asarray(values, dtype=float), {"units": units or u, "long_name": long_name or ln})
+
+    for j, name in enumerate(basis.names):
+        mode = basis.modes[j]
+        put(name, Q[:, j], "m", f"modal coordinate of the free-plate mode ({mode.n},{mode.s}), "
+                                f"{name.rsplit('_', 1)[1]} member (shape normalised to 1 at the rim), "
+                                f"{mode.frequency_hz:.6g} Hz as a free plate; quasi-static (balances its load)")
+        put(name + "_dot", QD[:, j], "m/s", f"rate of {name} along the rigid motion (quasi-static)")
+        put("strain_energy_" + name, strain[:, j], "J", f"strain energy of {name}, K q^2 / 2")
+    for name, values in zip(("rim_deflection", "rim_slope", "contact_shift", "neglected_gap_term"),
+                            (rim[:, 0], rim[:, 1], shift, second)):
+        put(name, values)
+    elastic = strain.sum(axis=1)
+    kinetic = ds["kinetic_energy"].values + modal_kinetic
+    put("elastic_energy", elastic)
+    put("kinetic_energy", kinetic)
+    energy = kinetic + ds["gravity_energy"].values + elastic
+    put("energy", energy)
+    s = res.summary
+    s.update(basis=basis.kind, basis_coordinates=list(basis.names),
+             basis_frequencies_hz=[float(f) for f in basis.frequencies_hz],
+             modal_damping_ratio=float(basis.damping_ratio), method="quasistatic")
+    if n:
+        d = ds["dissipated"].values
+        s["energy_balance_error_rel"] = float(np.max(np.abs(energy + d - energy[0])) / abs(energy[0]))
+        s["max_rim_deflection_m"] = float(np.max(np.abs(rim[:, 0])))
+        s["max_neglected_gap_term_m"] = float(np.max(second))
+        eps, line = quasistatic_modal_warning(ds, basis)
+        s["quasistatic_eps_max"] = eps
+        s["model_warnings"] = list(s.get("model_warnings") or []) + ([line] if line else []) + \
+            _first_order_warning(ds)
+    ds.attrs.update(dataset_attributes(cfg, s, "quasistatic"))
+    ds.attrs.update({"basis": basis.kind, "basis_coordinates": " ".join(basis.names)})
+    return Result._from_columns(ds, s, cfg)
+
+
+def quasistatic_modal_warning(ds, basis: Basis) -> tuple[float, str]:
+    """``(eps, line)``: the quasi-static reduction's order ``eps = max_j ((n_j |psi'| + |phi'|) /
+    omega_j)^2`` over the run (the load travels round the body frame at ``-psi'``, so mode ``j`` is
+    forced at ``n_j |psi'|``, the contact force's own variation adding rates up to ``~|phi'|``), and a
+    model-warning line past ``assumptions.QUASISTATIC_EPS_MAX`` (else '')."""
+    from eulerdisk.assumptions import QUASISTATIC_EPS_MAX
+
+    t = ds["t"].values
+    psid = np.abs(ds["psi_dot"].values)
+    phid = np.abs(ds["phi_dot"].values)
+    eps_t = np.zeros(t.size)
+    for j in range(basis.k):
+        omega = 2.0 * math.pi * basis.frequencies_hz[j]
+        eps_t = np.maximum(eps_t, ((basis.shapes[j, KM.SHAPE_N] * psid + phid) / omega) ** 2)
+    if t.size == 0 or not np.any(np.isfinite(eps_t)):
+        return 0.0, ""
+    i = int(np.nanargmax(eps_t))
+    eps = float(eps_t[i])
+    if not eps > QUASISTATIC_EPS_MAX:
+        return eps, ""
+    first = int(np.flatnonzero(eps_t > QUASISTATIC_EPS_MAX)[0])
+    return eps, (f"quasi-static reduction of the plate's modes out of its range: eps = ((n |psi'| + |phi'|) / "
+                 f"omega_mode)^2 reaches {eps:.3g} at t = {t[i]:.6g} s (above {QUASISTATIC_EPS_MAX:g} from t = "
+                 f"{t[first]:.6g} s), and the modal coordinates err by order eps (and 2 zeta sqrt(eps) from the "
+                 f"dropped damping); solver.method = \"dop853\" integrates the modes where that is affordable")
 
 
 def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counters, wall) -> Result:

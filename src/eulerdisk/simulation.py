@@ -9,6 +9,7 @@ import math
 import signal
 import sys
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +19,7 @@ from eulerdisk.config import (  # noqa: F401 (parameter_vector and the codes re-
     SGN_MODE,
     Config,
     ConfigError,
+    ThinPlateWarning,
     parameter_vector,
 )
 
@@ -830,12 +832,22 @@ def simulate(config: Config, *, progress: bool = False):
     if progress and signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
         old = signal.signal(signal.SIGINT, signal.default_int_handler)
     if config.model.basis == "free-plate":
-        from eulerdisk.modal import simulate_free_plate
+        from eulerdisk import modal
 
-        y0 = initial_state(config.replace({"model.rigid": True}))
+        modal.check_supported(config)
+        with warnings.catch_warnings():  # the config's own ThinPlateWarning was given when it was made
+            warnings.simplefilter("ignore", ThinPlateWarning)
+            rigid_cfg = config.replace({"model.rigid": True})
+        y0 = initial_state(rigid_cfg)
         with compile_notice(enabled=progress):
             try:
-                return simulate_free_plate(config, y0, _Progress(config.run.t_end, progress))
+                if modal.choose_method(config, modal.build_basis(config)) == "quasistatic":
+                    p = parameter_vector(config)
+                    if config.initial.gap == 0 and config.initial.gap_rate == 0:
+                        check_initial_contact(rigid_cfg, y0, p)
+                    raw = _run_compiled(config, y0, p, progress, rigid=True)
+                    return modal.quasi_static_result(config, raw)
+                return modal.simulate_free_plate(config, y0, _Progress(config.run.t_end, progress))
             finally:
                 if old is not None:
                     signal.signal(signal.SIGINT, old)

@@ -19,6 +19,7 @@ from eulerdisk.core._generated import (
 from eulerdisk.core.free import I_AP, I_DIR, I_MOMENT, I_MU, I_NORMAL, N_INFO, free_accelerations
 from eulerdisk.core.integrate import _accelerations, force_of, rhs
 from eulerdisk.core.layout import P_CONTACT_STATE, P_MOMENT_MODE, P_SGN_EXACT
+from eulerdisk.core.modal import SHAPE_MASS, SHAPE_STIFFNESS, rim_coefficient
 from eulerdisk.core.stick import exact_accelerations
 
 #: columns of the array returned by :func:`evaluate_outputs`
@@ -405,3 +406,137 @@ def quasi_static_free_w1(YF, STATE, DIR, p, MODES, w1_out, w1_dot_out):
             else:
                 w_minus = ws
         w1_dot_out[i] = (w_plus - w_minus) / (2.0 * dt)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _modal_balance(fx, fy, fz, phi, theta, psi, phi_dot, theta_dot, shapes, out):
+    """``out[j]``: the quasi-static coordinate of basis row ``j`` (``core.modal``'s rows, free-plate
+    modes) under the contact force ``F = (fx, fy, fz)`` at the rim point P.
+
+    A free mode is orthogonal to the rigid motions (zero mean, zero tilt integrals), so neither
+    gravity nor the rigid motion's d'Alembert forces load it: its only load is ``F`` at P, whose
+    generalised force is ``(F . a3) phi_j(P)``. With the mode's inertia and damping dropped (``q'' =
+    q' = 0``) its equation ``(K_j - m_j omega_t^2) q_j = (F . a3) phi_j(P)`` keeps the stiffness the
+    transverse rotation softens (``omega_t^2 = theta'^2 + phi'^2 sin^2 theta``, from the kinetic
+    energy's ``mu = sum m_k q_k^2``); ``F`` is the rigid disk's (leading order in the deflection)."""
+    st = math.sin(theta)
+    load = fx * math.sin(phi) * st - fy * math.cos(phi) * st + fz * math.cos(theta)
+    wt2 = theta_dot * theta_dot + (phi_dot * st) ** 2
+    for j in range(shapes.shape[0]):
+        out[j] = load * rim_coefficient(psi, shapes[j]) / (shapes[j, SHAPE_STIFFNESS] - shapes[j, SHAPE_MASS] * wt2)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _modal_load_response(y, p, shapes, f, lam, out):
+    """:func:`_modal_balance` at the rolling rigid state ``y`` (``w1 = w1' = 0``); ``f`` receives
+    its rates."""
+    rhs(y, p, True, f)
+    force_of(y, f, p, lam)
+    _modal_balance(lam[0], lam[1], lam[2], y[2], y[3], y[4], y[6], y[7], shapes, out)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def quasi_static_modal(Y, p, MODES, shapes, Q, QD):
+    """Quasi-static reduction of every mode of a free-plate basis at each stored rolling state of a
+    rigid-disk run: ``Q[i, j]`` the coordinate of row ``j`` (:func:`_modal_balance`), ``QD[i, j]`` its
+    time derivative along the rigid motion by the central difference along the flow of
+    :func:`quasi_static_w1_rate` (``dt = 1e-5 / max(|phi'|, |theta'|, |psi'|, 1 rad/s)``: truncation
+    ~1e-10 relative, independent of the output interval). The reduction errs by order ``(n |psi'| /
+    omega_j)^2`` from the dropped inertia and ``2 zeta n |psi'| / omega_j`` from the dropped damping
+    (the load travels round the body frame at ``-psi'``). ``MODES``: as for :func:`evaluate_outputs`.
+    The sliding and flight samples: :func:`quasi_static_free_modal`."""
+    q = p.copy()
+    n_y = Y.shape[1]
+    k = shapes.shape[0]
+    yr = np.empty(n_y)
+    ys = np.empty(n_y)
+    f = np.empty(n_y)
+    g = np.empty(n_y)
+    lam = np.empty(3)
+    plus = np.empty(k)
+    minus = np.empty(k)
+    here = np.empty(k)
+    for i in range(Y.shape[0]):
+        for c in range(n_y):
+            yr[c] = Y[i, c]
+        yr[5] = 0.0
+        yr[9] = 0.0
+        sample_params(p, MODES, i, q)
+        _modal_load_response(yr, q, shapes, f, lam, here)
+        rate = max(abs(yr[6]), abs(yr[7]), abs(yr[8]), 1.0)
+        dt = 1e-5 / rate
+        for c in range(n_y):
+            ys[c] = yr[c] + dt * f[c]
+        ys[5] = 0.0
+        ys[9] = 0.0
+        _modal_load_response(ys, q, shapes, g, lam, plus)
+        for c in range(n_y):
+            ys[c] = yr[c] - dt * f[c]
+        ys[5] = 0.0
+        ys[9] = 0.0
+        _modal_load_response(ys, q, shapes, g, lam, minus)
+        for j in range(k):
+            Q[i, j] = here[j]
+            QD[i, j] = 0.5 * (plus[j] - minus[j]) / dt
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _free_modal_load(yf, q, state, sx, sy, shapes, qdd, info, out):
+    """:func:`_modal_balance` at the unreduced rigid state ``yf`` sliding (friction against ``(sx,
+    sy)``) or in flight (no force: every coordinate 0)."""
+    free_accelerations(yf, q, state, True, sx, sy, qdd, info)
+    normal = info[I_NORMAL]
+    mu = info[I_MU]
+    _modal_balance(-mu * normal * info[I_DIR], -mu * normal * info[I_DIR + 1], normal, yf[3], yf[4], yf[5],
+                   yf[10], yf[11], shapes, out)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def quasi_static_free_modal(YF, STATE, DIR, p, MODES, shapes, Q, QD):
+    """:func:`quasi_static_modal` at the sliding and flight samples (``STATE[i] != 0``) of a rigid run
+    with contact states, the flow step and the slip direction's turning as in
+    :func:`quasi_static_free_w1`; other rows untouched."""
+    k = shapes.shape[0]
+    ys = np.empty(14)
+    yf = np.empty(14)
+    qdd = np.empty(7)
+    qdd0 = np.empty(7)
+    info = np.empty(N_INFO)
+    here = np.empty(k)
+    plus = np.empty(k)
+    minus = np.empty(k)
+    q = p.copy()
+    for i in range(YF.shape[0]):
+        state = STATE[i]
+        if state == 0:
+            continue
+        for c in range(14):
+            yf[c] = YF[i, c]
+        yf[6] = 0.0
+        yf[13] = 0.0
+        q[P_CONTACT_STATE] = state
+        sample_params(p, MODES, i, q)
+        sx = DIR[i, 0]
+        sy = DIR[i, 1]
+        _free_modal_load(yf, q, state, sx, sy, shapes, qdd, info, here)
+        d = DIR[i, 2]
+        alpha_rate = (sx * info[I_AP + 1] - sy * info[I_AP]) / d if state == 1 and d > 0 else 0.0
+        for c in range(7):
+            qdd0[c] = qdd[c]
+        rate = max(abs(yf[10]), abs(yf[11]), abs(yf[12]), 1.0)
+        dt = 1e-5 / rate
+        for sign in (1.0, -1.0):
+            for c in range(7):
+                ys[c] = yf[c] + sign * dt * yf[7 + c]
+                ys[7 + c] = yf[7 + c] + sign * dt * qdd0[c]
+            ys[6] = 0.0
+            ys[13] = 0.0
+            if state == 1:  # stay on the contact: z1 = R sin(theta), z1' = R cos(theta) theta'
+                ys[2] = p[1] * math.sin(ys[4])
+                ys[9] = p[1] * math.cos(ys[4]) * ys[11]
+            da = sign * dt * alpha_rate
+            _free_modal_load(ys, q, state, sx * math.cos(da) - sy * math.sin(da), sy * math.cos(da) + sx * math.sin(da),
+                             shapes, qdd, info, plus if sign > 0 else minus)
+        for j in range(k):
+            Q[i, j] = here[j]
+            QD[i, j] = (plus[j] - minus[j]) / (2.0 * dt)
