@@ -121,6 +121,7 @@ EXPECT = {
     "dissipation.air_kinematic_viscosity": _pos,
     "dissipation.air_boundary_layer": lambda v: v in (True, False),
     "initial.mode": _one_of("pseudosteady", "axis"),
+    "initial.modal_start": _one_of("rest", "steady"),
     "initial.theta0_deg": lambda v: 0 < v < 90,
     "initial.phi0_deg": _finite,
     "initial.psi0_deg": _finite,

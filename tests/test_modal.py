@@ -377,6 +377,39 @@ def test_a_rotated_heading_gives_the_rotated_motion():
     assert np.max(np.abs(B[:, 3:] - A[:, 3:]) / (1.0 + np.abs(A[:, 3:]))) <= 1e-9
 
 
+@pytest.mark.parametrize("psi0_deg", [0.0, 37.0])
+def test_a_steady_modal_start_rolls_steadily(psi0_deg):
+    """``initial.modal_start = "steady"``: the modes start on the travelling wave of steady rolling
+    (solved at psi = 0 in the contact-following frame, turned to psi0 by rotating each cos/sin pair by
+    n psi0), so without dissipation nothing moves but the rolling: over 1 s (the nutation's period is
+    0.53 s) the normal force's range stays below 1e-10 of m g (measured 1.3e-11: 8e-9 N of 606 N, the
+    integration's rtol 1e-10), theta's below 1e-12 rad (measured 6e-15) and the rim deflection's below
+    1e-11 of itself (measured 6e-13). From rest the same disk's normal force swings from 185 to 989 N.
+    At psi0 = 37 deg a pair rotated the wrong way is not steady."""
+    from eulerdisk import simulate
+
+    cfg = _free(7, initial__modal_start="steady", initial__psi0_deg=psi0_deg, run__t_end=1.0,
+                run__output_dt=1e-3)
+    c = simulate(cfg).columns
+    N = c["normal_force"].values
+    mg = cfg.mass * cfg.gravity.g
+    assert np.ptp(N) < 1e-10 * mg and abs(np.mean(N) - mg) < 1e-9 * mg
+    assert np.ptp(c["theta"].values) < 1e-12
+    W = c["rim_deflection"].values
+    assert abs(np.mean(W)) > 1e-4 and np.ptp(W) < 1e-11 * abs(np.mean(W))
+    rest = simulate(cfg.replace({"initial.modal_start": "rest"})).columns["normal_force"].values
+    assert np.ptp(rest) > 0.5 * mg
+
+
+def test_a_steady_modal_start_is_only_for_the_free_plate_from_a_pseudosteady_state():
+    for changes in ({"initial.modal_start": "steady"},  # the paraboloid
+                    {"model.basis": "free-plate", "initial.mode": "axis", "initial.modal_start": "steady"},
+                    {"model.basis": "free-plate", "initial.modal_start": "moving"}):
+        with pytest.raises(ConfigError) as err:
+            _cfg(**{k.replace(".", "__"): v for k, v in changes.items()})
+        assert err.value.field == "initial.modal_start"
+
+
 def test_a_shifted_spin_angle_with_rotated_mode_pairs_is_the_same_motion():
     """psi + D with each cos/sin pair rotated by n D describes the same deformed disk in space (the body
     frame turned by D about its normal): the motion in space is the same, psi stays shifted by D

@@ -81,13 +81,13 @@ FULL_EXTRA_MODULES = ("tests/test_radau.py",)
 #: other files, which they cannot see (test_model imports model.kinematics and model.energies only)
 #: test_modal_quasistatic checks the quasi-static reduction of the free plate's modes (core/outputs.py's
 #: quasi_static_modal), run first for that file's mutants;
-#: test_modal checks the floating-frame kernel of several modes (core/modal.py, basis.py), run first
-#: for their mutants; test_plate checks the free plate's modes (plate.py);
+#: test_modal checks the floating-frame kernel of several modes (core/modal.py, basis.py) and its run
+#: (modal.py), run first for their mutants; test_plate checks the free plate's modes (plate.py);
 #: test_stick checks the exact moment law, whose numerics are core/stick.py's and, in sliding,
 #: core/free.py's (the other mutants are regularised-law mistakes it cannot see, and it is first
 #: so that its mutants die at once)
 ONLY_FOR_FILES = {"tests/test_modal_quasistatic.py": ("../core/outputs.py",),
-                  "tests/test_modal.py": ("../core/modal.py", "../basis.py"),
+                  "tests/test_modal.py": ("../core/modal.py", "../basis.py", "../modal.py"),
                   "tests/test_plate.py": ("../plate.py",),
                   "tests/test_model.py": ("kinematics.py", "energies.py"),
                   "tests/test_stick.py": ("../core/stick.py", "../core/free.py")}
@@ -257,6 +257,10 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("basis_stiffness_in_hertz", "../basis.py",
            "K = mass * mode.omega**2", "K = 4.0 * mass * mode.omega**2",
            "free-plate basis: each mode's stiffness four times too large (its frequency doubled)"),
+    Mutant("modal_steady_start_pair_turned_back", "../modal.py",
+           "v[jc], v[js] = a * c + b * s_, b * c - a * s_", "v[jc], v[js] = a * c - b * s_, b * c + a * s_",
+           "steady modal start: each cos/sin pair turned to psi0 the wrong way (the travelling wave away from "
+           "the contact point)"),
     Mutant("quasi_static_modal_load_normal_only", "../core/outputs.py",
            "    load = fx * math.sin(phi) * st - fy * math.cos(phi) * st + fz * math.cos(theta)\n",
            "    load = fz * math.cos(theta)\n",

@@ -98,6 +98,7 @@ class Initial:
     w1_dot: float = 0.0
     gap: float = 0.0
     gap_rate: float = 0.0
+    modal_start: str = "rest"
 
 
 @dataclass(frozen=True)
@@ -211,6 +212,12 @@ FIELDS: dict[str, tuple[str, str, Any, str]] = {
     "initial.gap_rate": ("m/s", "finite, 0 unless contact.model = coulomb, and >= 0 when initial.gap = 0",
                          lambda v, c: v == 0 or (c.contact.model == "coulomb" and (v > 0 or c.initial.gap > 0)),
                          "rate of the gap at t = 0 (the centre's vertical velocity added to the rolling one)"),
+    "initial.modal_start": ("", "one of rest, steady; steady only with model.basis = free-plate and initial.mode "
+                                "= pseudosteady",
+                            lambda v, c: v == "rest" or (v == "steady" and c.model.basis == "free-plate"
+                                                         and c.initial.mode == "pseudosteady"),
+                            "the free-plate modes at t = 0: at rest and undeformed, or on the travelling wave of "
+                            "steady rolling (analysis.linear.steady_state_modal)"),
     "run.t_end": ("s", "> 0", lambda v, c: 0 < v < math.inf, "end time"),
     "run.theta_min_deg": ("deg", "in (0, initial.theta0_deg)",
                           lambda v, c: 0 < v < c.initial.theta0_deg,

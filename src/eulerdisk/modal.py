@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,7 +41,10 @@ MODAL_VARIABLES: dict[str, tuple[str, str]] = {
 
 
 def _initial_state(cfg: Config, basis: Basis, y0: np.ndarray) -> np.ndarray:
-    """The kernel's state at t = 0 from the rigid disk's ``y0`` (``simulation.initial_state``)."""
+    """The kernel's state at t = 0 from the rigid disk's ``y0`` (``simulation.initial_state``): the
+    modes at rest and undeformed, or (``initial.modal_start = "steady"``) on the travelling wave of steady
+    rolling at theta0 (:func:`steady_rolling`, solved at ``psi = 0`` and turned to ``psi0``: each cos/sin
+    pair rotated by ``n psi0``), with that motion's ``psi'``."""
     k = basis.k
     y = np.zeros(KM.n_state(k))
     y[:5] = y0[:5]
@@ -48,7 +52,113 @@ def _initial_state(cfg: Config, basis: Basis, y0: np.ndarray) -> np.ndarray:
     if basis.kind == "paraboloid":
         y[5] = cfg.initial.w1
         y[8 + k] = cfg.initial.w1_dot
+    if cfg.initial.modal_start == "steady":
+        try:
+            st = steady_rolling(cfg, y0)
+        except RuntimeError as err:
+            raise ConfigError("initial.modal_start", f"steady: {err}; allowed: rest") from None
+        q = st.y[5:5 + k].copy()
+        qd = st.y[8 + k:8 + 2 * k].copy()
+        psi0 = y0[4]
+        for jc, js, n in _pairs(basis):
+            c, s_ = math.cos(n * psi0), math.sin(n * psi0)
+            for v in (q, qd):
+                a, b = v[jc], v[js]
+                v[jc], v[js] = a * c + b * s_, b * c - a * s_
+        y[5:5 + k] = q
+        y[8 + k:8 + 2 * k] = qd
+        y[7 + k] = st.psi_dot
+        y[6 + k] = 0.0  # theta' of steady rolling
     return y
+
+
+@dataclass(frozen=True)
+class ModalSteadyState:
+    """Steady rolling of the disk with the free plate's modes: the kernel's state ``y`` (``psi = 0``)
+    and the contact-frame variables ``z`` (:func:`contact_frame_rates`), whose rates vanish there."""
+
+    y: np.ndarray
+    z: np.ndarray
+    phi_dot: float
+    psi_dot: float
+
+
+def _pairs(basis) -> list[tuple[int, int, int]]:
+    """``(j_cos, j_sin, n)`` of each cos/sin pair of the basis."""
+    out = []
+    for j, (mode, name) in enumerate(zip(basis.modes, basis.names)):
+        if mode.n >= 1 and name.endswith("_cos"):
+            out.append((j, j + 1, mode.n))
+    return out
+
+
+def _z_to_y(z: np.ndarray, k: int) -> np.ndarray:
+    """The kernel's state at ``x1 = y1 = phi = psi = 0`` from ``z = (theta, q (k), phi', theta', psi',
+    q' (k))`` (the contact frame and the body frame agree at ``psi = 0``)."""
+    y = np.zeros(9 + 2 * k)
+    y[3] = z[0]
+    y[5:5 + k] = z[1:1 + k]
+    y[5 + k:8 + 2 * k] = z[1 + k:4 + 2 * k]
+    return y
+
+
+def contact_frame_rates(z: np.ndarray, pm: np.ndarray, shapes: np.ndarray, pairs) -> np.ndarray:
+    """``dz/dt`` of the contact-frame variables: each cos/sin pair turned by ``n psi`` (the body frame
+    turned back to ``psi = 0``, the symmetry of ``core.modal``), so that the load at the contact point
+    stands still in them and steady rolling is an equilibrium. ``z = (theta, q (k), phi', theta', psi',
+    q' (k))``; the pair's rotation adds ``-+ n psi' (q_sin, -q_cos)`` to its rates."""
+    k = shapes.shape[0]
+    y = _z_to_y(z, k)
+    dy = np.empty_like(y)
+    KM.rhs(y, pm, shapes, dy, np.empty(KM.N_INFO))
+    dz = np.empty_like(z)
+    dz[0] = dy[3]
+    dz[1:1 + k] = dy[5:5 + k]
+    dz[1 + k:4 + 2 * k] = dy[5 + k:8 + 2 * k]
+    psid = z[3 + k]
+    for jc, js, n in pairs:
+        for off, src in ((1, z[1:1 + k]), (4 + k, z[4 + k:4 + 2 * k])):
+            dz[off + jc] -= psid * n * src[js]
+            dz[off + js] += psid * n * src[jc]
+    return dz
+
+
+def steady_rolling(cfg: Config, y0: np.ndarray) -> ModalSteadyState:
+    """Steady rolling at ``initial.theta0_deg`` without dissipation, the modes bent by the travelling
+    load: ``phi'`` that of the rigid disk's steady motion ``y0`` (``simulation.initial_state``:
+    ``initial.b``), ``psi'`` and the contact-frame modal coordinates and rates solved for ``theta'' = 0``
+    and ``dz/dt = 0`` of the modes."""
+    from scipy.optimize import fsolve
+
+    cfg = cfg.replace({"dissipation.d1": 0.0, "dissipation.d2": 0.0, "dissipation.d3": 0.0,
+                       "dissipation.modal_damping": 0.0, "initial.mode": "pseudosteady"})
+    basis = build_basis(cfg)
+    pm = kernel_parameters(cfg)
+    shapes = np.ascontiguousarray(basis.shapes)
+    pairs = _pairs(basis)
+    k = basis.k
+    # y0: the rigid disk's initial state (simulation.initial_state), its theta0 and phi' the steady motion's
+    theta, phid, psid0 = y0[3], y0[6], y0[8]
+    R = cfg.disk.radius
+
+    def z_of(x):
+        z = np.zeros(4 + 2 * k)
+        z[0] = theta
+        z[1:1 + k] = x[1:1 + k] * R * 1e-3
+        z[1 + k] = phid
+        z[3 + k] = x[0]
+        z[4 + k:] = x[1 + k:] * R * 1e-3 * abs(phid)
+        return z
+
+    def resid(x):
+        dz = contact_frame_rates(z_of(x), pm, shapes, pairs)
+        return np.concatenate([[dz[k + 2]], dz[1:1 + k] / (R * 1e-3 * abs(phid)), dz[4 + k:] / (R * 1e-3 * phid**2)])
+
+    x, info, ier, msg = fsolve(resid, np.concatenate([[psid0], np.zeros(2 * k)]), full_output=True, xtol=1e-13)
+    if ier != 1 and np.max(np.abs(resid(x))) > 1e-9:
+        raise RuntimeError(f"steady state not found: {msg}")
+    z = z_of(x)
+    return ModalSteadyState(y=_z_to_y(z, k), z=z, phi_dot=float(phid), psi_dot=float(z[3 + k]))
 
 
 def check_supported(cfg: Config, method: str | None = None) -> None:

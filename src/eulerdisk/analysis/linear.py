@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from eulerdisk.config import Config
+from eulerdisk.modal import ModalSteadyState, _pairs, _z_to_y, contact_frame_rates  # noqa: F401 (re-exported)
 
 
 @dataclass(frozen=True)
@@ -120,98 +121,17 @@ def linear_modes(cfg: Config, steady: SteadyState | None = None) -> Modes:
 
 # ---------------------------------------------------------------------------------------------
 # several modes (model.basis = "free-plate"): steady rolling in the contact-following frame
-@dataclass(frozen=True)
-class ModalSteadyState:
-    """Steady rolling of the disk with the free plate's modes: the kernel's state ``y`` (``psi = 0``)
-    and the contact-frame variables ``z`` (:func:`contact_frame_rates`), whose rates vanish there."""
-
-    y: np.ndarray
-    z: np.ndarray
-    phi_dot: float
-    psi_dot: float
-
-
-def _pairs(basis) -> list[tuple[int, int, int]]:
-    """``(j_cos, j_sin, n)`` of each cos/sin pair of the basis."""
-    out = []
-    for j, (mode, name) in enumerate(zip(basis.modes, basis.names)):
-        if mode.n >= 1 and name.endswith("_cos"):
-            out.append((j, j + 1, mode.n))
-    return out
-
-
-def _z_to_y(z: np.ndarray, k: int) -> np.ndarray:
-    """The kernel's state at ``x1 = y1 = phi = psi = 0`` from ``z = (theta, q (k), phi', theta', psi',
-    q' (k))`` (the contact frame and the body frame agree at ``psi = 0``)."""
-    y = np.zeros(9 + 2 * k)
-    y[3] = z[0]
-    y[5:5 + k] = z[1:1 + k]
-    y[5 + k:8 + 2 * k] = z[1 + k:4 + 2 * k]
-    return y
-
-
-def contact_frame_rates(z: np.ndarray, pm: np.ndarray, shapes: np.ndarray, pairs) -> np.ndarray:
-    """``dz/dt`` of the contact-frame variables: each cos/sin pair turned by ``n psi`` (the body frame
-    turned back to ``psi = 0``, the symmetry of ``core.modal``), so that the load at the contact point
-    stands still in them and steady rolling is an equilibrium. ``z = (theta, q (k), phi', theta', psi',
-    q' (k))``; the pair's rotation adds ``-+ n psi' (q_sin, -q_cos)`` to its rates."""
-    from eulerdisk.core import modal as KM
-
-    k = shapes.shape[0]
-    y = _z_to_y(z, k)
-    dy = np.empty_like(y)
-    KM.rhs(y, pm, shapes, dy, np.empty(KM.N_INFO))
-    dz = np.empty_like(z)
-    dz[0] = dy[3]
-    dz[1:1 + k] = dy[5:5 + k]
-    dz[1 + k:4 + 2 * k] = dy[5 + k:8 + 2 * k]
-    psid = z[3 + k]
-    for jc, js, n in pairs:
-        for off, src in ((1, z[1:1 + k]), (4 + k, z[4 + k:4 + 2 * k])):
-            dz[off + jc] -= psid * n * src[js]
-            dz[off + js] += psid * n * src[jc]
-    return dz
-
-
-def steady_state_modal(cfg: Config) -> ModalSteadyState:
+def steady_state_modal(cfg: Config):
     """Steady rolling at ``initial.theta0_deg`` without dissipation, the modes bent by the travelling
-    load: ``phi'`` that of the rigid disk's steady motion (``initial.b``), ``psi'`` and the contact-frame
-    modal coordinates and rates solved for ``theta'' = 0`` and ``dz/dt = 0`` of the modes."""
-    from scipy.optimize import fsolve
-
-    from eulerdisk.basis import build_basis, kernel_parameters
+    load (:func:`eulerdisk.modal.steady_rolling` from the rigid disk's steady motion of ``initial.b``):
+    a :class:`~eulerdisk.modal.ModalSteadyState`."""
+    from eulerdisk.modal import steady_rolling
     from eulerdisk.simulation import initial_state
 
-    cfg = cfg.replace({"dissipation.d1": 0.0, "dissipation.d2": 0.0, "dissipation.d3": 0.0,
-                       "dissipation.modal_damping": 0.0, "initial.mode": "pseudosteady"})
-    basis = build_basis(cfg)
-    pm = kernel_parameters(cfg)
-    shapes = np.ascontiguousarray(basis.shapes)
-    pairs = _pairs(basis)
-    k = basis.k
     y0 = initial_state(cfg.replace({"model.basis": "paraboloid", "model.n_modes": None, "model.modes": "",
-                                    "dissipation.modal_damping": None, "model.rigid": True}))
-    theta, phid, psid0 = y0[3], y0[6], y0[8]
-    R = cfg.disk.radius
-
-    def z_of(x):
-        z = np.zeros(4 + 2 * k)
-        z[0] = theta
-        z[1:1 + k] = x[1:1 + k] * R * 1e-3
-        z[1 + k] = phid
-        z[3 + k] = x[0]
-        z[4 + k:] = x[1 + k:] * R * 1e-3 * abs(phid)
-        return z
-
-    def resid(x):
-        dz = contact_frame_rates(z_of(x), pm, shapes, pairs)
-        return np.concatenate([[dz[k + 2]], dz[1:1 + k] / (R * 1e-3 * abs(phid)), dz[4 + k:] / (R * 1e-3 * phid**2)])
-
-    x, info, ier, msg = fsolve(resid, np.concatenate([[psid0], np.zeros(2 * k)]), full_output=True, xtol=1e-13)
-    if ier != 1 and np.max(np.abs(resid(x))) > 1e-9:
-        raise RuntimeError(f"steady state not found: {msg}")
-    z = z_of(x)
-    return ModalSteadyState(y=_z_to_y(z, k), z=z, phi_dot=float(phid), psi_dot=float(z[3 + k]))
+                                    "dissipation.modal_damping": None, "model.rigid": True,
+                                    "initial.modal_start": "rest"}))
+    return steady_rolling(cfg, y0)
 
 
 def linear_modes_modal(cfg: Config, steady: ModalSteadyState | None = None) -> np.ndarray:
