@@ -349,6 +349,34 @@ def _free_quasi_static_solve(yf, q, state, sx, sy, w_start, qdd, info, yy, M, h)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _free_sample(YF, i, state, p, MODES, yf, q):
+    """``yf``: sample ``i`` of the unreduced rigid states ``YF`` with ``w1 = w1' = 0``; ``q``: its
+    parameters in contact ``state`` (:func:`sample_params`)."""
+    for c in range(14):
+        yf[c] = YF[i, c]
+    yf[6] = 0.0
+    yf[13] = 0.0
+    q[P_CONTACT_STATE] = state
+    sample_params(p, MODES, i, q)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _free_flow_step(yf, qdd0, step, state, radius, ys):
+    """``ys``: the unreduced rigid state ``yf`` moved by ``step`` [s] along its flow (accelerations
+    ``qdd0``), ``w1`` frozen at 0, and kept on the contact while sliding (``z1 = R sin(theta)``, ``z1' =
+    R cos(theta) theta'``): the shifted states of the central differences along a sliding or flight
+    motion."""
+    for k in range(7):
+        ys[k] = yf[k] + step * yf[7 + k]
+        ys[7 + k] = yf[7 + k] + step * qdd0[k]
+    ys[6] = 0.0
+    ys[13] = 0.0
+    if state == 1:
+        ys[2] = radius * math.sin(ys[4])
+        ys[9] = radius * math.cos(ys[4]) * ys[11]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def quasi_static_free_w1(YF, STATE, DIR, p, MODES, w1_out, w1_dot_out):
     """Quasi-static ``w1`` and its rate along the rigid motion (as :func:`quasi_static_w1` and
     :func:`quasi_static_w1_rate`) at the sliding and flight samples (``STATE[i] != 0``) of a
@@ -370,12 +398,7 @@ def quasi_static_free_w1(YF, STATE, DIR, p, MODES, w1_out, w1_dot_out):
         state = STATE[i]
         if state == 0:
             continue
-        for k in range(14):
-            yf[k] = YF[i, k]
-        yf[6] = 0.0
-        yf[13] = 0.0
-        q[P_CONTACT_STATE] = state
-        sample_params(p, MODES, i, q)
+        _free_sample(YF, i, state, p, MODES, yf, q)
         sx = DIR[i, 0]
         sy = DIR[i, 1]
         w = _free_quasi_static_solve(yf, q, state, sx, sy, w, qdd, info, yy, M, h)
@@ -390,14 +413,7 @@ def quasi_static_free_w1(YF, STATE, DIR, p, MODES, w1_out, w1_dot_out):
         w_plus = 0.0
         w_minus = 0.0
         for sign in (1.0, -1.0):
-            for k in range(7):
-                ys[k] = yf[k] + sign * dt * yf[7 + k]
-                ys[7 + k] = yf[7 + k] + sign * dt * qdd0[k]
-            ys[6] = 0.0
-            ys[13] = 0.0
-            if state == 1:  # stay on the contact: z1 = R sin(theta), z1' = R cos(theta) theta'
-                ys[2] = p[1] * math.sin(ys[4])
-                ys[9] = p[1] * math.cos(ys[4]) * ys[11]
+            _free_flow_step(yf, qdd0, sign * dt, state, p[1], ys)
             da = sign * dt * alpha_rate
             ws = _free_quasi_static_solve(ys, q, state, sx * math.cos(da) - sy * math.sin(da),
                                           sy * math.cos(da) + sx * math.sin(da), w, qdd, info, yy, M, h)
@@ -510,12 +526,7 @@ def quasi_static_free_modal(YF, STATE, DIR, p, MODES, shapes, Q, QD):
         state = STATE[i]
         if state == 0:
             continue
-        for c in range(14):
-            yf[c] = YF[i, c]
-        yf[6] = 0.0
-        yf[13] = 0.0
-        q[P_CONTACT_STATE] = state
-        sample_params(p, MODES, i, q)
+        _free_sample(YF, i, state, p, MODES, yf, q)
         sx = DIR[i, 0]
         sy = DIR[i, 1]
         _free_modal_load(yf, q, state, sx, sy, shapes, qdd, info, here)
@@ -526,14 +537,7 @@ def quasi_static_free_modal(YF, STATE, DIR, p, MODES, shapes, Q, QD):
         rate = max(abs(yf[10]), abs(yf[11]), abs(yf[12]), 1.0)
         dt = 1e-5 / rate
         for sign in (1.0, -1.0):
-            for c in range(7):
-                ys[c] = yf[c] + sign * dt * yf[7 + c]
-                ys[7 + c] = yf[7 + c] + sign * dt * qdd0[c]
-            ys[6] = 0.0
-            ys[13] = 0.0
-            if state == 1:  # stay on the contact: z1 = R sin(theta), z1' = R cos(theta) theta'
-                ys[2] = p[1] * math.sin(ys[4])
-                ys[9] = p[1] * math.cos(ys[4]) * ys[11]
+            _free_flow_step(yf, qdd0, sign * dt, state, p[1], ys)
             da = sign * dt * alpha_rate
             _free_modal_load(ys, q, state, sx * math.cos(da) - sy * math.sin(da), sy * math.cos(da) + sx * math.sin(da),
                              shapes, qdd, info, plus if sign > 0 else minus)
