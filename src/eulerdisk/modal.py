@@ -21,9 +21,10 @@ from eulerdisk.config import Config, ConfigError
 from eulerdisk.core import modal as KM
 from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result, dataset_attributes
 
-__all__ = ["EXPLICIT_STEP_BUDGET", "FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "check_explicit_cost", "check_supported",
-           "choose_method", "explicit_steps", "integrate_modal", "outputs", "quasi_static_result",
-           "quasistatic_modal_warning", "result_from_samples", "simulate_free_plate"]
+__all__ = ["EXPLICIT_STEP_BUDGET", "FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "ModalSteadyState", "check_explicit_cost",
+           "check_supported", "choose_method", "contact_frame_rates", "explicit_steps", "integrate_modal", "outputs",
+           "quasi_static_result", "quasistatic_modal_warning", "result_from_samples", "simulate_free_plate",
+           "steady_rolling"]
 
 STATUS = {KM.COMPLETED: "completed", KM.THETA_MIN: "theta_min", KM.CONTACT_LOST: "contact_lost",
           KM.FAILED: "failed"}
