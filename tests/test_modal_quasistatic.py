@@ -111,10 +111,25 @@ def test_the_kernel_loads_each_mode_with_the_contact_force_at_the_rim_point_and_
 
 
 def test_auto_reduces_the_modes_of_a_stiff_disk_and_integrates_a_soft_one():
+    """auto: the toy's lowest mode is 1620 times faster than its rolling (the paper's disks: 15-73), so
+    its modes are reduced whatever the run's length; a stiff disk forced to dop853 is refused with the
+    span that fits."""
+    from eulerdisk.simulation import initial_state
+
+    def method(cfg):
+        return choose_method(cfg, build_basis(cfg), initial_state(cfg.replace({"model.rigid": True})))
+
     toy = _toy(**{"run.t_end": 300.0})
-    assert choose_method(toy, build_basis(toy)) == "quasistatic"
-    paper = load_preset("pseudosteady").replace({"model.basis": "free-plate", "dissipation.sgn": "tanh"})
-    assert choose_method(paper, build_basis(paper)) == "dop853"
+    assert method(toy) == "quasistatic"
+    assert method(toy.replace({"run.t_end": 0.01})) == "quasistatic"  # stiff, though 0.01 s is cheap
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        quarter = load_preset("quarter").replace({"model.basis": "free-plate", "run.t_end": 0.05})
+    assert method(quarter) == "quasistatic"
+    assert _run(quarter).summary["method"] == "quasistatic"  # its Coulomb contact: the reduction takes it
+    for preset in ("pseudosteady", "pseudosteady-soft", "nonsteady"):
+        paper = load_preset(preset).replace({"model.basis": "free-plate", "dissipation.sgn": "tanh"})
+        assert method(paper) == "dop853", preset
     forced = toy.replace({"solver.method": "dop853"})
     with pytest.raises(ConfigError) as err:
         check_explicit_cost(forced, build_basis(forced))

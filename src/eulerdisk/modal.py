@@ -164,11 +164,11 @@ def steady_rolling(cfg: Config, y0: np.ndarray) -> ModalSteadyState:
 
 def check_supported(cfg: Config, method: str | None = None) -> None:
     """The free-plate run's scope: ConfigError naming the first field outside it. ``method``: the
-    method that will run (:func:`choose_method`; found here if not given). The quasi-static reduction
-    integrates the rigid disk, so it takes every contact model, moment law and dissipation model the
-    rigid disk takes (the dissipative moments act on the floating frame and load no mode, as in the
-    integrated route); the modes integrated (``dop853``) take the rolling contact, the smooth moment
-    laws and the constant moment."""
+    method that will run (:func:`choose_method`); not given, only the fields every method needs. The
+    quasi-static reduction integrates the rigid disk, so it takes every contact model, moment law and
+    dissipation model the rigid disk takes (the dissipative moments act on the floating frame and load
+    no mode, as in the integrated route); the modes integrated (``dop853``) take the rolling contact,
+    the smooth moment laws and the constant moment."""
     if cfg.model.basis != "free-plate":
         return
     if cfg.solver.method not in ("auto", "dop853", "quasistatic"):
@@ -183,9 +183,7 @@ def check_supported(cfg: Config, method: str | None = None) -> None:
     if cfg.initial.w1 != 0 or cfg.initial.w1_dot != 0:
         raise ConfigError("initial.w1", "the paraboloid's initial bending is not a free-plate coordinate; "
                                         "allowed: 0 with model.basis = free-plate (the modes start at rest)")
-    if method is None:
-        method = choose_method(cfg, build_basis(cfg))
-    if method == "quasistatic":
+    if method is None or method == "quasistatic":
         return
     if cfg.contact.model != "rolling":
         raise ConfigError("contact.model", f"{cfg.contact.model!r} is not built for model.basis = free-plate with "
@@ -211,12 +209,21 @@ def explicit_steps(cfg: Config, basis: Basis) -> float:
     return cfg.run.t_end * 2.0 * math.pi * max(basis.frequencies_hz) / 3.3
 
 
-def choose_method(cfg: Config, basis: Basis) -> str:
-    """``solver.method = "auto"``: DOP853 with every mode integrated unless that needs more than
-    ``EXPLICIT_STEP_BUDGET`` steps (the stiff small disks), then the quasi-static reduction of the modes."""
+#: the lowest mode's angular frequency over the rolling rate above which ``auto`` reduces the modes
+#: (``simulation.STIFF_RATIO``'s value): the paper's disks are at 15-73, the toy and the quarter at 850-1600
+STIFF_RATIO = 1.0e2
+
+
+def choose_method(cfg: Config, basis: Basis, y0: np.ndarray) -> str:
+    """``solver.method = "auto"``: DOP853 with every mode integrated, unless the disk is stiff (the
+    lowest mode more than ``STIFF_RATIO`` times faster than the rolling of the rigid start ``y0``,
+    ``max(|phi'|, |psi'|)``, whatever the run's length) or the integration would need more than
+    ``EXPLICIT_STEP_BUDGET`` steps: then the quasi-static reduction of the modes."""
     if cfg.solver.method != "auto":
         return cfg.solver.method
-    return "quasistatic" if explicit_steps(cfg, basis) > EXPLICIT_STEP_BUDGET else "dop853"
+    roll = max(abs(y0[6]), abs(y0[8]), 1e-9)
+    stiff = 2.0 * math.pi * min(basis.frequencies_hz) / roll > STIFF_RATIO
+    return "quasistatic" if stiff or explicit_steps(cfg, basis) > EXPLICIT_STEP_BUDGET else "dop853"
 
 
 def check_explicit_cost(cfg: Config, basis: Basis) -> None:

@@ -841,7 +841,9 @@ def simulate(config: Config, *, progress: bool = False):
         y0 = initial_state(rigid_cfg)
         with compile_notice(enabled=progress):
             try:
-                if modal.choose_method(config, modal.build_basis(config)) == "quasistatic":
+                method = modal.choose_method(config, modal.build_basis(config), y0)
+                modal.check_supported(config, method)
+                if method == "quasistatic":
                     p = parameter_vector(config)
                     if config.initial.gap == 0 and config.initial.gap_rate == 0:
                         check_initial_contact(rigid_cfg, y0, p)
