@@ -8,8 +8,8 @@ is: both runs take ``solver.method = "auto"``, which reduces the modes of these 
   outputs and figures (``--pairs`` interleaved pairs, after one warm-up run of each that fills the
   compilation cache), and its ratio to the paraboloid's;
 - in one process, ``eulerdisk.simulate`` (compilation excluded: a short run of each basis first), and the
-  share of it spent on the modes' quasi-static coordinates (``core.outputs.quasi_static_modal`` and
-  ``quasi_static_free_modal`` over the samples).
+  share of it spent on the reduction of the modes, ``eulerdisk.modal.quasi_static_result`` on the rigid
+  run (the modes' loads and rates at every sample and the Result's variables), timed alone.
 
     .venv/bin/python benchmarks/bench_modes_stiff.py            # ~6 minutes; prints Markdown tables
     .venv/bin/python benchmarks/bench_modes_stiff.py --pairs 1  # ~3 minutes
@@ -25,13 +25,9 @@ import time
 import warnings
 from pathlib import Path
 
-import numpy as np
-
 from eulerdisk import simulate
 from eulerdisk._presets import load_preset
-from eulerdisk.basis import build_basis
 from eulerdisk.config import parameter_vector
-from eulerdisk.core.outputs import quasi_static_free_modal, quasi_static_modal
 
 PRESETS = ("toy", "quarter")
 BASES = ("paraboloid", "free-plate")
@@ -46,42 +42,31 @@ def _process_time(preset: str, basis: str, out: Path) -> float:
 
 
 def _modal_share(preset: str) -> tuple[float, float, float, int]:
-    """``(simulate s of the paraboloid, of the free plate, of the modes' coordinates alone, samples)``."""
+    """``(simulate s of the paraboloid, of the free plate, of quasi_static_result alone, samples)``."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         cfgs = {b: load_preset(preset).replace({"model.basis": b}) for b in BASES}
         for cfg in cfgs.values():
             simulate(cfg.replace({"run.t_end": 0.05}))  # compiled and cached before timing
         walls = {}
-        results = {}
         for b, cfg in cfgs.items():
             t0 = time.perf_counter()
-            results[b] = simulate(cfg)
+            simulate(cfg)
             walls[b] = time.perf_counter() - t0
-    # the modes' share: the reduction's two kernels over the paraboloid run's samples (the same rigid motion)
+    # the reduction's share: eulerdisk.modal.quasi_static_result (the modes' loads and rates at the samples,
+    # and the Result's variables) on a rigid run of the same disk, timed alone
+    from eulerdisk.modal import quasi_static_result
     from eulerdisk.simulation import _run_compiled, initial_state
 
     cfg = cfgs["free-plate"]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         y0 = initial_state(cfg.replace({"model.rigid": True}))
-    p = parameter_vector(cfg)
-    raw = _run_compiled(cfg, y0, p, False, rigid=True)
-    shapes = np.ascontiguousarray(build_basis(cfg).shapes)
-    n = raw.t.size
-    Q = np.zeros((n, shapes.shape[0]))
-    QD = np.zeros_like(Q)
-    modes = np.zeros((n, 3)) if raw.moment_modes is None else np.ascontiguousarray(raw.moment_modes, dtype=float)
-    t0 = time.perf_counter()
-    states = np.ascontiguousarray(raw.y)
-    quasi_static_modal(states, p, modes, shapes, Q, QD)
-    c = raw.contact
-    if c is not None and np.any(c["state"] != 0):
-        YF = np.column_stack([states[:, 0], states[:, 1], c["free"][:, 0], states[:, 2:6], c["free"][:, 1:4],
-                              states[:, 6:10]])
-        quasi_static_free_modal(np.ascontiguousarray(YF), c["state"], np.ascontiguousarray(c["slip_dir"]), p,
-                                modes, shapes, Q, QD)
-    share = time.perf_counter() - t0
+        raw = _run_compiled(cfg, y0, parameter_vector(cfg), False, rigid=True)
+        n = raw.t.size
+        t0 = time.perf_counter()
+        quasi_static_result(cfg, raw)
+        share = time.perf_counter() - t0
     return walls["paraboloid"], walls["free-plate"], share, n
 
 
@@ -105,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"| {preset} | {min(a):.2f}-{max(a):.2f} | {min(f):.2f}-{max(f):.2f} | "
                   f"{min(ratios):.2f}-{max(ratios):.2f} |")
     print("\n## `simulate` in one process (compilation excluded)\n")
-    print("| preset | paraboloid [s] | free plate [s] | x paraboloid | the modes' coordinates [s] | samples |")
+    print("| preset | paraboloid [s] | free plate [s] | x paraboloid | quasi_static_result [s] | samples |")
     print("|---|---|---|---|---|---|")
     for preset in PRESETS:
         wp, wf, share, n = _modal_share(preset)

@@ -140,7 +140,8 @@ def test_auto_reduces_the_modes_of_a_stiff_disk_and_integrates_a_soft_one():
 
 def _agreement(zeta):
     """Largest differences between the reduced and the integrated modes over the run's second half
-    (the start's free vibration decays at ~zeta omega: e^-37 of it is left at zeta = 0.05), relative to
+    (the start's free vibration has decayed there: at zeta = 0.025 it was measured to fall from 0.47 to
+    1e-2 of the coordinates over the first 10 ms, below the reduction's order after 15 ms), relative to
     the largest coordinate and the largest rate (the modes n >= 1, which the travelling load drives)."""
     cfg = _toy(**{"dissipation.modal_damping": zeta})
     full = _run(cfg.replace({"solver.method": "dop853"}))
@@ -221,7 +222,7 @@ def test_the_load_is_the_contact_force_at_the_rim_point_rolling_and_sliding():
 def test_the_rates_are_the_time_derivatives_of_the_coordinates():
     """A smooth moment law (sgn_width = 1 rad/s: no steep switch of the moment) and fine samples
     (1e-4 s): the rates against numpy.gradient of the coordinates, whose own error is ~(omega dt)^2 / 6
-    ~ 1e-6 of the rate at the travelling load's 27 rad/s. Measured: 2e-6; tolerance 1e-5."""
+    ~ 1e-6 of the rate at the travelling load's 27 rad/s. Measured: 3.1e-6; tolerance 1e-5."""
     cfg = load_preset("pseudosteady").replace({"model.basis": "free-plate", "solver.method": "quasistatic",
                                                "dissipation.sgn": "tanh", "dissipation.sgn_width": 1.0,
                                                "run.t_end": 0.3, "run.output_dt": 1e-4})
