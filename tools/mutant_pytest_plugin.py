@@ -54,8 +54,20 @@ def pytest_runtest_protocol(item, nextitem):
 
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item, call):
-    """With ``MUTANT_STOP_AT_FIRST_ASSERTION=1``, stop the session at the first failed assertion."""
-    yield
+    """With ``MUTANT_STOP_AT_FIRST_ASSERTION=1``, stop the session at the first failed assertion.
+
+    A timeout's report is made here when pytest cannot make it: the alarm can interrupt a frame
+    whose line number is unknown (inside a compiled kernel's call), and formatting that traceback
+    raises, which pytest turns into an INTERNALERROR that ends the whole session (a clean clone's
+    CI lost a mutant's verdict to it)."""
+    outcome = yield
+    if (outcome.exception is not None and call.excinfo is not None
+            and call.excinfo.errisinstance(MutantTestTimeout)):
+        outcome.force_result(pytest.TestReport(
+            item.nodeid, item.location, {k: 1 for k in item.keywords}, "failed",
+            f"MutantTestTimeout: {call.excinfo.value} (its traceback could not be formatted: "
+            f"{type(outcome.exception).__name__})", call.when,
+            duration=call.duration, start=call.start, stop=call.stop))
     if (os.environ.get("MUTANT_STOP_AT_FIRST_ASSERTION") == "1" and call.excinfo is not None
             and call.excinfo.errisinstance((AssertionError, pytest.fail.Exception))):
         item.session.shouldstop = "first failed assertion (tools/mutants.py --first-killer)"

@@ -486,6 +486,20 @@ def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: boo
             if rc != 0:
                 raise ScriptError(f"kernel generation failed (exit {rc}); see {work / 'codegen.log'}:\n{log[-2000:]}")
         out.kernels_changed = _kernel_body(generated) != before
+        # compile the rigid run's kernels into the copy's numba cache before the tests: the first
+        # test would otherwise pay that compilation inside its 60 s limit (on a loaded machine it
+        # did not fit, and a timeout is no verdict); whatever the mutant breaks, the tests report
+        code = ("import eulerdisk\n"
+                f"assert eulerdisk.__file__.startswith({str(src)!r}), eulerdisk.__file__\n"
+                "from eulerdisk.sweeps.worker import warm_up\n"
+                "warm_up()\n")
+        t0 = time.perf_counter()
+        rc, log = _run([sys.executable, "-c", code], env, work, limits.step_s, work / "warm_up.log",
+                       limits.memory_gb)
+        out.codegen_s += time.perf_counter() - t0
+        if rc != 0:
+            how = "timed out" if rc is None else f"exit {rc}"
+            raise ScriptError(f"compiling the kernels failed ({how}); see {work / 'warm_up.log'}:\n{log[-2000:]}")
         if mutant is None and out.kernels_changed:
             raise ScriptError("regenerating the unmutated model changed the kernels: run `make regen` first")
         junit = work / "junit.xml"
@@ -670,7 +684,7 @@ def main(argv: list[str] | None = None) -> int:
             extra = f" ({len(o.failed)} of {o.n_tests} tests failed)" if not o.error else f": {o.error.splitlines()[0]}"
             kept = f" [kept {o.workdir}]" if (a.keep or o.error) else ""
             print(f"[{time.perf_counter() - t_start:6.0f} s] {o.label}: {verdict(o)}{extra}"
-                  f" codegen {o.codegen_s:.0f} s, tests {o.tests_s:.0f} s{kept}", flush=True)
+                  f" codegen and compilation {o.codegen_s:.0f} s, tests {o.tests_s:.0f} s{kept}", flush=True)
         return o
 
     print(f"mutants: {len(selected)} mutant(s){'' if a.no_baseline else ' + baseline'}, {a.jobs} at a time, "
