@@ -103,6 +103,49 @@ def test_paraboloid_as_one_shape_equals_the_symbolic_kernel(rotary):
         assert np.max(np.abs(info[:3] - force)) <= 1e-11 * np.max(np.abs(force))
 
 
+#: the run-time dissipation models on top of the paper's moments (the rolling lengths a few 1e-4 R,
+#: the air's viscosity 1e4 x the air's so that its moment is not lost in the round-off of the rest)
+DISSIPATION_CASES = {
+    "rolling_resistance": {"dissipation.model": "rolling_resistance", "dissipation.rolling_mu1": 3e-5,
+                           "dissipation.rolling_mu2": 7e-5, "dissipation.rolling_mu3": 2e-5},
+    "air": {"dissipation.model": "air", "dissipation.air_viscosity": 0.18},
+    "air_boundary_layer": {"dissipation.model": "air", "dissipation.air_viscosity": 0.18,
+                           "dissipation.air_kinematic_viscosity": 1.5e-3, "dissipation.air_boundary_layer": True},
+}
+
+
+@pytest.mark.parametrize("case", sorted(DISSIPATION_CASES))
+def test_paraboloid_as_one_shape_with_a_dissipation_model_equals_the_symbolic_kernel(case):
+    """The floating-frame kernel's rolling resistance (``-N mu_i sgn(omega . e_i) e_i``, the normal
+    force ``N`` affine in the accelerations) and air moment (``-c (omega . e2) e2``) against the
+    generated kernel, whose unit moments are sympy's ``M . d omega / d q'``: rates, the dissipated
+    power (the state's last rate) and the contact force at six states, to the same 1e-11 as the
+    paper's moments alone (measured 3.4e-13 for the rates, 1.1e-13 for the force). The model's own
+    share is resolved: without it (the paper's moments only) the rates are off by 1.1e-3 (rolling
+    resistance) to 0.3 and 0.98 (air) of their size, four orders and more above the tolerance."""
+    cfg = _cfg(dissipation__beta=100.0).replace(DISSIPATION_CASES[case])
+    basis = build_basis(cfg)
+    pm = kernel_parameters(cfg)
+    p = parameter_vector(cfg)
+    pm_plain = pm.copy()
+    pm_plain[KM.PM_DISS_MODEL] = 0.0
+    rng = np.random.default_rng(5)
+    info = np.empty(KM.N_INFO)
+    for _ in range(6):
+        y = initial_state(cfg)
+        y[2:10] += rng.normal(size=8) * np.array([1, 0.2, 1, 1e-3, 0.5, 0.5, 0.5, 0.1])
+        want = np.empty(11)
+        CI.rhs(y, p, False, want)
+        got = np.empty(11)
+        KM.rhs(y, pm, basis.shapes, got, info)
+        assert np.max(np.abs(got - want)) <= 1e-11 * np.max(np.abs(want))
+        force = np.empty(3)
+        CI.force_of(y, want, p, force)
+        assert np.max(np.abs(info[:3] - force)) <= 1e-11 * np.max(np.abs(force))
+        KM.rhs(y, pm_plain, basis.shapes, got, info)
+        assert np.max(np.abs(got - want)) > 1e-7 * np.max(np.abs(want))
+
+
 def test_no_shape_is_the_rigid_disk():
     """With no shape the assembly is the rigid disk of the generated kernel (model.rigid)."""
     cfg = _cfg(model__rigid=True)
@@ -355,6 +398,96 @@ def test_energy_balance_with_dissipation():
     assert np.max(np.abs(E + D - E[0])) <= 1e-9 * abs(E[0])
 
 
+#: the models strong enough to take more than 1e-3 of the energy in 0.5 s, weak enough to keep the
+#: disk on the table (the kernel checks' 0.18 Pa s lifts it): rolling lengths 10x, air 0.005 Pa s
+ENERGY_CASES = {
+    "rolling_resistance": {"dissipation.model": "rolling_resistance", "dissipation.rolling_mu1": 3e-4,
+                           "dissipation.rolling_mu2": 7e-4, "dissipation.rolling_mu3": 2e-4},
+    "air": {"dissipation.model": "air", "dissipation.air_viscosity": 0.005},
+    "air_boundary_layer": {"dissipation.model": "air", "dissipation.air_viscosity": 0.005,
+                           "dissipation.air_kinematic_viscosity": 1.5e-3, "dissipation.air_boundary_layer": True},
+}
+
+
+@pytest.mark.parametrize("case", sorted(ENERGY_CASES))
+def test_energy_balance_with_a_dissipation_model(case):
+    """Rolling resistance (its moments scale with the contact force, which the modes' motion makes
+    oscillate) and the air moment on 7 excited coordinates, without the paper's moments: energy +
+    dissipated work stays to 1e-9 of the energy over 0.5 s (measured 1.2e-14 to 1.8e-14), while the
+    model alone dissipates more than 1e-3 of it (0.0077, 0.019 and 0.38: the power the kernel
+    reports is the work the moments do)."""
+    cfg = _free(4).replace(ENERGY_CASES[case])
+    basis = build_basis(cfg)
+    y0 = _state(cfg, basis, np.random.default_rng(13), q_scale=2e-5, qd_scale=5e-3, theta=math.radians(20.0))
+    _, Y = _integrate(cfg, basis, y0, 0.5)
+    E = _energies(cfg, basis, Y)
+    D = Y[:, -1]
+    assert D[-1] > 1e-3 * abs(E[0])
+    assert np.max(np.abs(E + D - E[0])) <= 1e-9 * abs(E[0])
+
+
+def test_a_free_plate_run_with_the_modes_integrated_takes_every_dissipation_model():
+    """``simulate`` with the modes integrated (dop853) and each run-time dissipation model: the
+    run ends as asked, its dissipated work is the air's or the rolling resistance's on top of the
+    paper's moments (1.15x and 1.29x the paper's moments' alone), and the energy balance the Result
+    reports holds to 1e-11 of the energy (measured 8e-14)."""
+    from eulerdisk import simulate
+
+    base = _free(3, dissipative=True, run__t_end=0.3, solver__method="dop853", solver__rtol=1e-9,
+                 solver__atol=1e-12)
+    plain = simulate(base).dataset
+    for case in ("rolling_resistance", "air"):
+        ds = simulate(base.replace(ENERGY_CASES[case])).dataset
+        assert ds.attrs["status"] == "completed"
+        assert float(ds["dissipated"][-1]) > 1.1 * float(plain["dissipated"][-1])
+        E = ds["energy"].values + ds["dissipated"].values
+        assert np.max(np.abs(E - E[0])) <= 1e-11 * abs(E[0])
+
+
+# ------------------------------------------------------------------ Radau (core.radau's loop on this kernel)
+def test_radau_integrates_the_modes_as_dop853_does():
+    """The paper's disk, 7 coordinates from rest, no dissipation, 0.3 s at rtol 1e-10: Radau IIA (order 5,
+    implicit) and DOP853 (order 8, explicit) on the same kernel give the same motion, theta to 1e-11 of
+    itself, the normal force, the coordinates and the rim deflection to 1e-8 of their largest (measured
+    4.9e-14, 1.6e-10, 9.9e-12, 8.1e-12: the integrators' error), and Radau conserves the energy to 1e-11
+    (measured 2.0e-14). The first of the three changes only the integrator's scheme: an error of
+    ``core.radau``'s loop on this model (its events, weights or Jacobian) shows here."""
+    from eulerdisk import simulate
+
+    cfg = _free(4, run__t_end=0.3, solver__rtol=1e-10, solver__atol=1e-13)
+    dop = simulate(cfg.replace({"solver.method": "dop853"})).dataset
+    rad = simulate(cfg.replace({"solver.method": "radau"}))
+    assert rad.summary["method"] == "radau" and rad.dataset.attrs["method"] == "radau"
+    rad = rad.dataset
+    assert rad.sizes["t"] == dop.sizes["t"]
+    theta = dop["theta"].values
+    assert np.max(np.abs(rad["theta"].values - theta)) <= 1e-11 * np.max(theta)
+    for name in ("normal_force", "rim_deflection", *dop.attrs["basis_coordinates"].split()):
+        x = dop[name].values
+        assert np.max(np.abs(rad[name].values - x)) <= 1e-8 * np.max(np.abs(x)), name
+    E = rad["energy"].values + rad["dissipated"].values
+    assert np.max(np.abs(E - E[0])) <= 1e-11 * abs(E[0])
+
+
+def test_radau_locates_the_events_as_dop853_does():
+    """A falling disk (the axis start, 2 rad/s about the contact point's radius, from 30 deg) reaches
+    run.theta_min_deg = 20 at the same instant with either integrator, to 1e-10 s (measured 9e-16 s),
+    the last sample at theta_min to 1e-12 rad."""
+    from eulerdisk import simulate
+
+    cfg = _free(4, initial__mode="axis", initial__omega_axis=2.0, initial__theta0_deg=30.0,
+                run__theta_min_deg=20.0, run__t_end=2.0, solver__rtol=1e-10, solver__atol=1e-13)
+    ends = []
+    for method in ("dop853", "radau"):
+        r = simulate(cfg.replace({"solver.method": method}))
+        assert r.summary["status"] == "theta_min"
+        ds = r.dataset
+        assert abs(float(ds["theta"][-1]) - math.radians(20.0)) <= 1e-12
+        ends.append(float(ds["t"][-1]))
+    assert 0.1 < ends[0] < 0.3
+    assert abs(ends[1] - ends[0]) <= 1e-10
+
+
 # ------------------------------------------------------------------ symmetries
 def test_a_rotated_heading_gives_the_rotated_motion():
     """Rotating the initial state about the vertical through the origin by 0.7 rad rotates the whole
@@ -497,6 +630,7 @@ def test_a_stiff_disk_with_the_modes_integrated_is_refused_before_it_starts():
     with pytest.raises(ConfigError) as err:
         check_explicit_cost(cfg, basis)
     assert err.value.field == "run.t_end" and "solver.method = quasistatic" in str(err.value)
+    assert "solver.method = radau" in str(err.value)
     t_max = EXPLICIT_STEP_BUDGET * 3.3 / (2 * math.pi * max(basis.frequencies_hz))
     check_explicit_cost(cfg.replace({"run.t_end": 0.99 * t_max}), basis)
     check_explicit_cost(_free(4), build_basis(_free(4)))  # the paper's disk: ~6e3 steps

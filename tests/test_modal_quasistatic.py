@@ -138,15 +138,16 @@ def test_auto_reduces_the_modes_of_a_stiff_disk_and_integrates_a_soft_one():
     assert f"{t_max:.3g} s" in str(err.value)
 
 
-def _agreement(zeta):
-    """Largest differences between the reduced and the integrated modes over the run's second half
-    (the start's free vibration has decayed there: at zeta = 0.025 it was measured to fall from 0.47 to
-    1e-2 of the coordinates over the first 10 ms, below the reduction's order after 15 ms), relative to
-    the largest coordinate and the largest rate (the modes n >= 1, which the travelling load drives)."""
-    cfg = _toy(**{"dissipation.modal_damping": zeta})
-    full = _run(cfg.replace({"solver.method": "dop853"}))
+def _agreement(zeta, method="dop853", **changes):
+    """Largest differences between the reduced and the integrated modes (``method``) over the run's
+    second half (the start's free vibration has decayed there: at zeta = 0.025 it was measured to fall
+    from 0.47 to 1e-2 of the coordinates over the first 10 ms, below the reduction's order after 15 ms),
+    relative to the largest coordinate and the largest rate (the modes n >= 1, which the travelling load
+    drives). ``zeta = None``: the toy's own modal damping."""
+    cfg = _toy(**({} if zeta is None else {"dissipation.modal_damping": zeta}), **changes)
+    full = _run(cfg.replace({"solver.method": method}))
     reduced = _run(cfg.replace({"solver.method": "quasistatic"}))
-    assert full.summary["method"] == "dop853" and reduced.summary["method"] == "quasistatic"
+    assert full.summary["method"] == method and reduced.summary["method"] == "quasistatic"
     t = full.columns["t"].values
     late = t > 0.5 * t[-1]
     names = _coords(full)
@@ -176,6 +177,21 @@ def test_the_reduced_modes_agree_with_the_integrated_modes_to_the_reductions_ord
     assert n05 < 10 * w_over_r
     q10, r10, _n10, _eps, _w = _agreement(0.1)
     assert q10 / q05 == pytest.approx(2.0, rel=0.1)
+
+
+def test_radau_integrates_a_stiff_disks_modes_to_the_reductions_order():
+    """The toy's modes integrated by Radau (implicit: once the start's free vibration has decayed its
+    steps follow the rolling, not the 45 kHz mode's stability bound that holds DOP853's at 12 us) over
+    2 s, 100x the span above, at the toy's own modal damping zeta = 0.0063: the coordinates agree with
+    the reduction to 2x its order 2 zeta sqrt(eps) = 2.1e-5 (measured 2.7e-5), the rates to 2x too, the
+    normal force to 10x W/R (the modes' feedback; measured 8.1e-7)."""
+    q, r, n, eps, w_over_r = _agreement(None, "radau", **{"run.t_end": 2.0, "run.output_dt": 1e-3})
+    zeta = build_basis(_toy()).damping_ratio  # the paraboloid's beta as a ratio (modal_damping absent)
+    order = 2 * zeta * math.sqrt(eps)
+    assert 1e-6 < eps < 1e-5
+    assert q < 2 * order
+    assert r < 2 * order
+    assert n < 10 * w_over_r
 
 
 def _numpy_load(result, cfg):
@@ -275,6 +291,6 @@ def test_the_integrated_modes_still_refuse_what_they_do_not_build():
     with pytest.raises(ConfigError) as err:
         simulate(cfg)
     assert err.value.field == "contact.model" and "quasistatic" in str(err.value)
-    with pytest.raises(ConfigError) as err:
+    with pytest.raises(ConfigError) as err:  # Radau integrates the modes too: the same scope
         simulate(cfg.replace({"solver.method": "radau"}))
-    assert err.value.field == "solver.method"
+    assert err.value.field == "contact.model" and "quasistatic" in str(err.value)

@@ -254,6 +254,23 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("modal_damping_power_lost", "../core/modal.py",
            "        power -= cj * qd[j] * qd[j]\n", "",
            "several modes: the modal damping's power left out of the dissipated work"),
+    Mutant("modal_air_lever_once", "../core/modal.py",
+           "Q_psi -= c_air * pd * sth * sth", "Q_psi -= c_air * pd * sth",
+           "several modes, model air: the moment's generalised force on psi with sin(theta) once, not twice "
+           "((omega . e2) d(omega . e2)/d psi' = psi' sin^2 theta)"),
+    Mutant("modal_rolling_resistance_static_normal", "../core/modal.py",
+           "A[r, c] = (K[r, c] if r <= c else K[c, r]) - gm[r] * L_tr[2, c]",
+           "A[r, c] = K[r, c] if r <= c else K[c, r]",
+           "several modes, rolling resistance: the moments scaled by the normal force without its "
+           "acceleration part (N = F . Z taken as its velocity and gravity terms only)"),
+    Mutant("modal_rolling_resistance_power_lost", "../core/modal.py",
+           "        power += normal * (gm[0] * fd + gm[1] * td + gm[2] * pd)\n", "",
+           "several modes, rolling resistance: its power left out of the dissipated work"),
+    Mutant("modal_radau_event_bisection_reversed", "../core/modal.py",
+           "            if g_mid[e] > 0.0:\n                lo = mid",
+           "            if g_mid[e] <= 0.0:\n                lo = mid",
+           "several modes, Radau: the bisection that locates an event on the step's collocation polynomial "
+           "keeps the wrong half (the event placed at the step's end, not at the crossing)"),
     Mutant("basis_stiffness_in_hertz", "../basis.py",
            "K = mass * mode.omega**2", "K = 4.0 * mass * mode.omega**2",
            "free-plate basis: each mode's stiffness four times too large (its frequency doubled)"),

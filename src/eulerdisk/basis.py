@@ -17,8 +17,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eulerdisk.config import Config, parse_modes
-from eulerdisk.core.modal import N_PM, PM_D1, PM_D2, PM_D3, PM_EPS, PM_G, PM_I1, PM_I3, PM_M, PM_R, PM_SGN
+from eulerdisk.config import DISSIPATION_MODELS, Config, parse_modes
+from eulerdisk.core.modal import (
+    N_PM,
+    PM_AIR_BL,
+    PM_AIR_MU,
+    PM_AIR_NU,
+    PM_D1,
+    PM_D2,
+    PM_D3,
+    PM_DISS_MODEL,
+    PM_EPS,
+    PM_G,
+    PM_I1,
+    PM_I3,
+    PM_M,
+    PM_MU1,
+    PM_R,
+    PM_SGN,
+)
 from eulerdisk.plate import PlateMode, free_plate_modes, shape_integrals
 
 __all__ = ["DEFAULT_FREE_PLATE_MODES", "Basis", "build_basis", "kernel_parameters", "paraboloid_damping_ratio",
@@ -139,4 +156,10 @@ def kernel_parameters(cfg: Config) -> np.ndarray:
     pm[PM_D3] = cfg.dissipation.d3
     pm[PM_EPS] = cfg.dissipation.sgn_width
     pm[PM_SGN] = 1.0 if cfg.dissipation.sgn == "algebraic" else 0.0
+    dis = cfg.dissipation
+    pm[PM_DISS_MODEL] = DISSIPATION_MODELS[dis.model]
+    pm[PM_MU1:PM_MU1 + 3] = (dis.rolling_mu1, dis.rolling_mu2, dis.rolling_mu3)
+    pm[PM_AIR_MU] = dis.air_viscosity
+    pm[PM_AIR_NU] = dis.air_kinematic_viscosity
+    pm[PM_AIR_BL] = 1.0 if dis.air_boundary_layer else 0.0
     return pm

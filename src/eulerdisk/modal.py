@@ -167,13 +167,14 @@ def check_supported(cfg: Config, method: str | None = None) -> None:
     method that will run (:func:`choose_method`); not given, only the fields every method needs. The
     quasi-static reduction integrates the rigid disk, so it takes every contact model, moment law and
     dissipation model the rigid disk takes (the dissipative moments act on the floating frame and load
-    no mode, as in the integrated route); the modes integrated (``dop853``) take the rolling contact,
-    the smooth moment laws and the constant moment."""
+    no mode, as in the integrated route); the modes integrated (``dop853`` or ``radau``) take the rolling
+    contact, the smooth moment laws and every dissipation model (constant moment, rolling resistance,
+    air)."""
     if cfg.model.basis != "free-plate":
         return
-    if cfg.solver.method not in ("auto", "dop853", "quasistatic"):
+    if cfg.solver.method not in ("auto", "dop853", "radau", "quasistatic"):
         raise ConfigError("solver.method", f"{cfg.solver.method!r} is not built for model.basis = free-plate; "
-                                           f"allowed: auto, dop853, quasistatic")
+                                           f"allowed: auto, dop853, radau, quasistatic")
     if cfg.model.rigid:
         raise ConfigError("model.rigid", "true contradicts model.basis = free-plate; allowed: false "
                                          "(the rigid disk is model.basis = paraboloid with model.rigid = true)")
@@ -193,10 +194,6 @@ def check_supported(cfg: Config, method: str | None = None) -> None:
         raise ConfigError("dissipation.sgn", f"{cfg.dissipation.sgn!r} (the set-valued law) is not built for "
                                              f"model.basis = free-plate with the modes integrated; allowed: tanh, "
                                              f"algebraic (or solver.method = quasistatic)")
-    if cfg.dissipation.model != "constant_moment":
-        raise ConfigError("dissipation.model", f"{cfg.dissipation.model!r} is not built for model.basis = "
-                                               f"free-plate with the modes integrated; allowed: constant_moment (or "
-                                               f"solver.method = quasistatic)")
 
 
 #: the most explicit steps a free-plate run may need (``simulation.EXPLICIT_STEP_BUDGET``'s value): DOP853
@@ -237,13 +234,16 @@ def check_explicit_cost(cfg: Config, basis: Basis) -> None:
         raise ConfigError("run.t_end", f"{cfg.run.t_end:g} s with the free-plate modes up to {f_max:.4g} Hz needs "
                                        f"~{steps:.2g} explicit steps; allowed: <= {t_max:.3g} s with solver.method = "
                                        f"dop853 (or fewer modes: model.n_modes; or solver.method = quasistatic, "
-                                       f"the modes' quasi-static reduction, auto's choice for such a disk)")
+                                       f"the modes' quasi-static reduction, auto's choice for such a disk; or "
+                                       f"solver.method = radau, implicit, to integrate them)")
 
 
-def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None):
+def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None, method: str = "dop853"):
     """Integrate from the rigid disk's initial state ``y0`` (``simulation.initial_state``; the modes
-    start at rest); returns ``(t, Y, status, message, counters, wall_s)``: what was computed, also on
-    Ctrl-C (status ``interrupted``). ``progress_bar``: an object with ``update(t)`` and ``close()``."""
+    start at rest) with ``method`` (``dop853``: ``core.modal.integrate_chunk``; ``radau``:
+    ``core.radau.radau_loop`` on the same kernel); returns ``(t, Y, status, message, counters, wall_s)``: what was
+    computed, also on Ctrl-C (status ``interrupted``). ``progress_bar``: an object with ``update(t)``
+    and ``close()``."""
     pm = kernel_parameters(cfg)
     shapes = np.ascontiguousarray(basis.shapes)
     y = _initial_state(cfg, basis, y0)
@@ -269,12 +269,26 @@ def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None
     wall0 = time.perf_counter()
     status, message = "failed", ""
     n_chunks = 200
+    if method == "radau":
+        from eulerdisk.core import radau as RD
+
+        def chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol, h_max, theta_min, dt, out_t, out_y,
+                  n_out, counters, *extra):
+            # core.radau's loop on the floating-frame kernel (the rigid kernel's parameters unused)
+            return RD.radau_loop(RD.MODEL_MODAL, np.zeros(1), False, pm, shapes, 0, 0, t, y, f, h, t_end, t_stop,
+                                 max_steps, rtol, atol, h_max, theta_min, 0.0, dt, out_t, out_y, n_out, counters,
+                                 *extra)
+
+        extra = (*RD.new_work(y.size), RD.RADAU_C, RD.RADAU_E, RD.RADAU_T, RD.RADAU_TI, RD.RADAU_P, RD.MU_REAL,
+                 RD.MU_COMPLEX)  # its memory between chunks, then its coefficients
+    else:
+        chunk = KM.integrate_chunk
+        extra = KM.TABLES
     try:
         for i in range(1, n_chunks + 1):
             t_stop = t_end * i / n_chunks if i < n_chunks else t_end
-            code, t, h, n_out = KM.integrate_chunk(t, y, f, h, t_end, t_stop, 10**9, pm, shapes, cfg.solver.rtol,
-                                                   cfg.solver.atol, h_max, theta_min, dt, out_t, out_y, n_out,
-                                                   counters, *KM.TABLES)
+            code, t, h, n_out = chunk(t, y, f, h, t_end, t_stop, 10**9, pm, shapes, cfg.solver.rtol,
+                                      cfg.solver.atol, h_max, theta_min, dt, out_t, out_y, n_out, counters, *extra)
             bar.update(t)
             if code != KM.RUNNING and code != KM.COMPLETED:
                 status = STATUS[code]
@@ -338,28 +352,33 @@ class _NoProgress:
         pass
 
 
-def simulate_free_plate(cfg: Config, y0: np.ndarray, progress_bar=None) -> Result:
-    """The run of ``model.basis = "free-plate"`` with every mode integrated (DOP853) from the rigid
-    disk's initial state ``y0``: a :class:`~eulerdisk.Result` (see the module). ``eulerdisk.simulate``
-    calls it, or :func:`quasi_static_result` when :func:`choose_method` says ``quasistatic``."""
-    basis = build_basis(cfg)
-    check_supported(cfg, "dop853")
-    check_explicit_cost(cfg, basis)
-    t, Y, status, message, counters, wall = integrate_modal(cfg, basis, y0, progress_bar)
-    return result_from_samples(cfg, basis, t, Y, status, message, counters, wall)
+def simulate_free_plate(cfg: Config, y0: np.ndarray, progress_bar=None, method: str = "dop853",
+                        basis: Basis | None = None) -> Result:
+    """The run of ``model.basis = "free-plate"`` with every mode integrated (``method``: ``dop853``, or
+    ``radau``, implicit, for a stiff disk) from the rigid disk's initial state ``y0``: a
+    :class:`~eulerdisk.Result` (see the module). ``eulerdisk.simulate`` calls it, or
+    :func:`quasi_static_result` when :func:`choose_method` says ``quasistatic``. ``basis``: the config's
+    (:func:`build_basis`), if the caller has it already."""
+    basis = build_basis(cfg) if basis is None else basis
+    check_supported(cfg, method)
+    if method == "dop853":
+        check_explicit_cost(cfg, basis)
+    t, Y, status, message, counters, wall = integrate_modal(cfg, basis, y0, progress_bar, method)
+    return result_from_samples(cfg, basis, t, Y, status, message, counters, wall, method)
 
 
-def quasi_static_result(cfg: Config, raw) -> Result:
+def quasi_static_result(cfg: Config, raw, basis: Basis | None = None) -> Result:
     """The free-plate Result of the quasi-static reduction of every mode: ``raw`` is the rigid disk's
     run (``simulation.RawRun``, rigid); each coordinate takes the value that balances its load at each
     sample (``core.outputs.quasi_static_modal``: the contact force at the rim point P), its rate the
     derivative of that along the rigid motion. The rigid run's variables are kept (their residuals are
     the rigid kernel's, measured); the modes' feedback on the motion (order ``W / R``) and their own
-    vibration are dropped (docs/modes.md)."""
+    vibration are dropped (docs/modes.md). ``basis``: the config's (:func:`build_basis`), if the caller
+    has it already."""
     from eulerdisk.config import parameter_vector
     from eulerdisk.core.outputs import quasi_static_free_modal, quasi_static_modal
 
-    basis = build_basis(cfg)
+    basis = build_basis(cfg) if basis is None else basis
     k = basis.k
     shapes = np.ascontiguousarray(basis.shapes)
     t0 = time.perf_counter()
@@ -463,11 +482,12 @@ def quasistatic_modal_warning(ds, basis: Basis) -> tuple[float, str]:
     return eps, (f"quasi-static reduction of the plate's modes out of its range: eps = ((n |psi'| + |phi'|) / "
                  f"omega_mode)^2 reaches {eps:.3g} at t = {t[i]:.6g} s (above {QUASISTATIC_EPS_MAX:g} from t = "
                  f"{t[first]:.6g} s), and the modal coordinates err by order eps (and 2 zeta sqrt(eps) from the "
-                 f"dropped damping); solver.method = \"dop853\" integrates the modes where that is affordable")
+                 f"dropped damping); solver.method = \"radau\" (or \"dop853\" where affordable) integrates the modes")
 
 
-def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counters, wall) -> Result:
-    """The Result of the samples ``(t, Y)`` of :func:`integrate_modal`."""
+def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counters, wall,
+                        method: str = "dop853") -> Result:
+    """The Result of the samples ``(t, Y)`` of :func:`integrate_modal` (integrated with ``method``)."""
     k = basis.k
     out = outputs(cfg, basis, Y)
     cols: dict[str, Column] = {}
@@ -511,17 +531,17 @@ def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counte
         put(name, out["rim"][:, c])
     coords = {"t": Column(("t",), np.asarray(t, dtype=float), {"units": "s", "long_name": "time"})}
     ds = Columns(cols, coords)
-    summary = _summary(cfg, basis, ds, status, message, counters, wall)
-    ds.attrs.update(dataset_attributes(cfg, summary, "dop853"))
+    summary = _summary(cfg, basis, ds, status, message, counters, wall, method)
+    ds.attrs.update(dataset_attributes(cfg, summary, method))
     ds.attrs.update({"basis": basis.kind, "basis_coordinates": " ".join(basis.names)})
     return Result._from_columns(ds, summary, cfg)
 
 
-def _summary(cfg: Config, basis: Basis, ds: Columns, status, message, counters, wall) -> dict:
+def _summary(cfg: Config, basis: Basis, ds: Columns, status, message, counters, wall, method: str) -> dict:
     n = ds.sizes["t"]
     s = {key: None for key in SUMMARY_KEYS}
     s.update(status=status, message=message, contact_model="rolling", moment_law=cfg.dissipation.sgn,
-             method="dop853", eulerdisk_version=__version__, k_per_s=float(cfg.k_per_s),
+             method=method, eulerdisk_version=__version__, k_per_s=float(cfg.k_per_s),
              rhs_evaluations=int(counters[0]), steps=int(counters[1]), wall_s=float(wall), model_warnings=[],
              n_impacts=0, n_slip_onsets=0, time_sliding_s=0.0, time_in_flight_s=0.0, n_moment_events=0)
     s["basis"] = basis.kind
@@ -547,7 +567,7 @@ def _summary(cfg: Config, basis: Basis, ds: Columns, status, message, counters, 
     )
     s["max_rim_deflection_m"] = float(np.max(np.abs(W)))
     s["max_neglected_gap_term_m"] = float(np.max(ds["neglected_gap_term"].values))
-    s["model_warnings"] = model_warnings(cfg, ds, "dop853") + _first_order_warning(ds)
+    s["model_warnings"] = model_warnings(cfg, ds, method) + _first_order_warning(ds)
     return s
 
 

@@ -841,15 +841,16 @@ def simulate(config: Config, *, progress: bool = False):
         y0 = initial_state(rigid_cfg)
         with compile_notice(enabled=progress):
             try:
-                method = modal.choose_method(config, modal.build_basis(config), y0)
+                basis = modal.build_basis(config)  # once: the quadrature of its rows takes ~0.2-0.5 s
+                method = modal.choose_method(config, basis, y0)
                 modal.check_supported(config, method)
                 if method == "quasistatic":
                     p = parameter_vector(config)
                     if config.initial.gap == 0 and config.initial.gap_rate == 0:
                         check_initial_contact(rigid_cfg, y0, p)
                     raw = _run_compiled(config, y0, p, progress, rigid=True)
-                    return modal.quasi_static_result(config, raw)
-                return modal.simulate_free_plate(config, y0, _Progress(config.run.t_end, progress))
+                    return modal.quasi_static_result(config, raw, basis)
+                return modal.simulate_free_plate(config, y0, _Progress(config.run.t_end, progress), method, basis)
             finally:
                 if old is not None:
                     signal.signal(signal.SIGINT, old)

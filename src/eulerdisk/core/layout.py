@@ -61,24 +61,31 @@ FRICTION_SMOOTH = 1
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def air_coefficient_at(theta, phi_dot, p):
+def air_coefficient_of(theta, phi_dot, R, viscosity, kinematic_viscosity, boundary_layer):
     """Viscous coefficient [N m s] of the air-layer moment ``-c (omega . e2) e2`` (model ``air``).
 
     ``c = 2 pi mu R^2 / sin^3(theta)`` makes the dissipated power ``c (omega . e2)^2 =
     2 pi mu R^2 psi'^2 / sin(theta)``, Moffatt's (2000) ``2 pi mu a^2 Omega^2 / alpha`` at small
-    angles; with the boundary-layer option it is multiplied by ``sqrt(1 + (h/delta)^2)``,
-    ``h = R sin(theta)`` the gap, ``delta = sqrt(nu / |phi'|)`` the viscous layer
-    (Bildsten 2002: the dissipation rises by ``h/delta`` when the layer is thinner than the gap).
+    angles; with the boundary-layer option (``boundary_layer > 0.5``) it is multiplied by
+    ``sqrt(1 + (h/delta)^2)``, ``h = R sin(theta)`` the gap, ``delta = sqrt(nu / |phi'|)`` the
+    viscous layer (Bildsten 2002: the dissipation rises by ``h/delta`` when the layer is thinner
+    than the gap). Shared by the rigid kernel's parameter vector (:func:`air_coefficient_at`) and
+    the floating-frame kernel's (``core.modal``).
     """
-    R = p[1]
     sth = abs(math.sin(theta))
-    c = 2.0 * math.pi * p[P_AIR_MU] * R * R / (sth * sth * sth)
-    if p[P_AIR_BL] > 0.5:
+    c = 2.0 * math.pi * viscosity * R * R / (sth * sth * sth)
+    if boundary_layer > 0.5:
         om = abs(phi_dot)
         if om > 0.0:
-            ratio = R * sth / math.sqrt(p[P_AIR_NU] / om)
+            ratio = R * sth / math.sqrt(kinematic_viscosity / om)
             c *= math.sqrt(1.0 + ratio * ratio)
     return c
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def air_coefficient_at(theta, phi_dot, p):
+    """:func:`air_coefficient_of` with the rigid kernel's parameter vector ``p``."""
+    return air_coefficient_of(theta, phi_dot, p[1], p[P_AIR_MU], p[P_AIR_NU], p[P_AIR_BL])
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

@@ -44,12 +44,17 @@ import numba
 import numpy as np
 
 from eulerdisk.core._sgn import sgn_treated
-from eulerdisk.core.integrate import DOP_A, DOP_A_EXTRA, DOP_B, DOP_D, DOP_E3, DOP_E5, _dense_eval
-from eulerdisk.core.linalg import _solve_spd
+from eulerdisk.core.integrate import DOP_A, DOP_A_EXTRA, DOP_B, DOP_D, DOP_E3, DOP_E5, _dense_eval, dense_eval
+from eulerdisk.core.layout import air_coefficient_of
+from eulerdisk.core.linalg import _solve_general, _solve_spd
 
 #: the parameter vector ``pm``
 PM_M, PM_R, PM_G, PM_I1, PM_I3, PM_D1, PM_D2, PM_D3, PM_EPS, PM_SGN = range(10)
-N_PM = 10
+#: the dissipation model (0 constant_moment, 1 rolling_resistance, 2 air: ``config.DISSIPATION_MODELS``),
+#: the rolling-resistance lengths mu_1..3 [m], the air's viscosities [Pa s], [m^2/s] and its
+#: boundary-layer flag
+PM_DISS_MODEL, PM_MU1, PM_MU2, PM_MU3, PM_AIR_MU, PM_AIR_NU, PM_AIR_BL = range(10, 17)
+N_PM = 17
 #: the columns of ``shapes`` (one row per shape)
 SHAPE_N, SHAPE_MEMBER, SHAPE_RIM, SHAPE_MEAN, SHAPE_MASS, SHAPE_STIFFNESS, SHAPE_DAMPING = range(7)
 SHAPE_COLUMNS = ("n", "member", "rim", "mean", "mass", "stiffness", "damping")
@@ -217,6 +222,10 @@ def accelerations(y, pm, shapes, ud, info):
     Q_phi = -pm[PM_D3] * sg3
     Q_theta = -pm[PM_D1] * sg1
     Q_psi = pm[PM_D2] * sth * sg2 - pm[PM_D3] * cth * sg3
+    diss_model = int(pm[PM_DISS_MODEL])
+    if diss_model == 2:  # air: M = -c (omega . e2) e2, omega . e2 = -psi' sin(theta), d/d psi' = -sin(theta)
+        c_air = air_coefficient_of(th, fd, R, pm[PM_AIR_MU], pm[PM_AIR_NU], pm[PM_AIR_BL])
+        Q_psi -= c_air * pd * sth * sth
     # the reduced system K u' = f: Bv^T E_tr + the angles' and the shapes' own equations
     K = np.zeros((nu, nu))
     f = np.zeros(nu)
@@ -276,8 +285,26 @@ def accelerations(y, pm, shapes, ud, info):
         cj = shapes[j, SHAPE_DAMPING]
         f[r] -= (S * acc - mj * q[j] * wperp2 + shapes[j, SHAPE_STIFFNESS] * q[j] + g * S * cth + cj * qd[j])
         power -= cj * qd[j] * qd[j]
-    # K is symmetric (B^T M B of the quadratic T): its upper triangle to the Cholesky solve
-    _solve_spd(K, f, nu, ud)
+    if diss_model == 1:
+        # rolling resistance: M = -N sum_i mu_i sgn(omega . e_i) e_i, N = F . Z = L_tr[2] . u' + c_tr[2]
+        # affine in the accelerations: (K - gm L^T) u' = f + gm c_tr[2], gm = sum_i mu_i Q(unit moment i)
+        gm = np.zeros(nu)
+        gm[0] = -pm[PM_MU3] * sg3
+        gm[1] = -pm[PM_MU1] * sg1
+        gm[2] = pm[PM_MU2] * sth * sg2 - pm[PM_MU3] * cth * sg3
+        A = np.empty((nu, nu))
+        for r in range(nu):
+            for c in range(nu):
+                A[r, c] = (K[r, c] if r <= c else K[c, r]) - gm[r] * L_tr[2, c]
+            f[r] += gm[r] * c_tr[2]
+        _solve_general(A, f, nu, ud, np.empty(nu, dtype=np.int64))
+        normal = c_tr[2]
+        for c in range(nu):
+            normal += L_tr[2, c] * ud[c]
+        power += normal * (gm[0] * fd + gm[1] * td + gm[2] * pd)
+    else:
+        # K is symmetric (B^T M B of the quadratic T): its upper triangle to the Cholesky solve
+        _solve_spd(K, f, nu, ud)
     for i in range(3):
         acc = c_tr[i]
         for c in range(nu):
@@ -555,6 +582,62 @@ def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol
 
 #: the DOP853 tables as the loop takes them
 TABLES = (DOP_A, DOP_B, DOP_E3, DOP_E5, DOP_D, DOP_A_EXTRA)
+
+
+# ------------------------------------------------------------------ for core.radau's loop
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def event_functions(y, pm, shapes, theta_min, g):
+    """``g[0] = theta - theta_min``, ``g[1]`` = the normal force (:func:`integrate_chunk`'s events)."""
+    info = np.empty(N_INFO)
+    accelerations(y, pm, shapes, np.empty(3 + shapes.shape[0]), info)
+    _event_values(y, info, shapes.shape[0], theta_min, g)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def locate_events(kind, F, y_old, t, hh, g_old, g_new, pm, shapes, theta_min, counters):
+    """The earliest crossing of :func:`event_functions` in the step ``[t, t + hh]``, by bisection on
+    the step's dense output (``kind``: ``core.integrate.dense_eval``'s), as :func:`integrate_chunk`
+    does on DOP853's. Returns ``(t_event, status)``, ``(inf, RUNNING)`` if none crossed."""
+    ymid = np.empty(y_old.shape[0])
+    g_mid = np.empty(2)
+    t_event = np.inf
+    status = RUNNING
+    for e in range(2):
+        if not (g_old[e] > 0.0 and g_new[e] <= 0.0):
+            continue
+        lo = 0.0
+        hi = 1.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            dense_eval(kind, F, y_old, mid, ymid)
+            event_functions(ymid, pm, shapes, theta_min, g_mid)
+            counters[0] += 1
+            if g_mid[e] > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        te = t + hi * hh
+        if te < t_event:
+            t_event = te
+            status = THETA_MIN if e == 0 else CONTACT_LOST
+    return t_event, status
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def finish_at_event(kind, F, y_old, t, hh, t_event, y, f, pm, shapes, counters, out_t, out_y, n_out, ytmp):
+    """Move ``(y, f)`` to the event on the step's dense output and write it as the last sample;
+    returns the sample count."""
+    dense_eval(kind, F, y_old, (t_event - t) / hh, ytmp)
+    for c in range(y.shape[0]):
+        y[c] = ytmp[c]
+    rhs(y, pm, shapes, f, np.empty(N_INFO))
+    counters[0] += 1
+    if n_out < out_t.shape[0]:
+        out_t[n_out] = t_event
+        for c in range(y.shape[0]):
+            out_y[n_out, c] = y[c]
+        n_out += 1
+    return n_out
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

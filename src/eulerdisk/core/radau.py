@@ -26,6 +26,7 @@ import math
 import numba
 import numpy as np
 
+from eulerdisk.core import modal as KM
 from eulerdisk.core.integrate import (
     COMPLETED,
     DENSE_RADAU,
@@ -88,6 +89,8 @@ M_PARTIAL = 8  # refreshes of the slip-velocity columns only since the last full
 N_MEMORY = 9
 #: refreshes of J's slip-velocity columns (sliding) before a full J is evaluated again
 PARTIAL_MAX = 8
+#: the modal kernel's parameter sizes (a rigid run passes empty placeholders of the right types)
+N_SHAPE_COLUMNS = len(KM.SHAPE_COLUMNS)
 
 
 def new_work(n: int) -> tuple:
@@ -104,17 +107,36 @@ def new_work(n: int) -> tuple:
     )
 
 
+#: the models the loop runs: the rigid-body kernel (``core.integrate.rhs`` and its events, the
+#: parameters ``p, rigid``) and the floating-frame kernel of several modes (``core.modal.rhs``, its two
+#: events, the parameters ``pm, shapes``); a run passes placeholders for the other model's parameters
+#: (numba specialises on the types, so both models share one compiled, cached loop)
+MODEL_RIGID = 0
+MODEL_MODAL = 1
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def model_rhs(model, p, rigid, pm, shapes, y, dy):
+    """``dy = y'`` of ``model`` (:data:`MODEL_RIGID` or :data:`MODEL_MODAL`)."""
+    if model == MODEL_MODAL:
+        KM.rhs(y, pm, shapes, dy, np.empty(KM.N_INFO))
+    else:
+        rhs(y, p, rigid, dy)
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def jacobian(y, f, p, rigid, J, counters):
     """``J = d rhs / d y`` at ``(y, f = rhs(y))`` by forward differences, step
     ``sqrt(eps) max(|y_j|, 1e-6)`` (the kernels are smooth; J only feeds Newton's iteration
     and the error filter, so its O(sqrt(eps)) error does not reach the solution)."""
-    jacobian_columns(y, f, p, rigid, J, counters, 0, y.shape[0])
+    jacobian_columns(MODEL_RIGID, p, rigid, np.zeros(KM.N_PM), np.zeros((0, N_SHAPE_COLUMNS)), y, f, J, counters, 0,
+                     y.shape[0])
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def jacobian_columns(y, f, p, rigid, J, counters, j0, j1):
-    """Columns ``j0 .. j1 - 1`` of ``J`` by forward differences (:func:`jacobian`)."""
+def jacobian_columns(model, p, rigid, pm, shapes, y, f, J, counters, j0, j1):
+    """Columns ``j0 .. j1 - 1`` of ``J`` by forward differences (:func:`jacobian`) of ``model``'s
+    right-hand side (:func:`model_rhs`)."""
     n = y.shape[0]
     yp = y.copy()
     fp = np.empty(n)
@@ -122,7 +144,7 @@ def jacobian_columns(y, f, p, rigid, J, counters, j0, j1):
         dj = math.sqrt(EPS) * max(abs(y[j]), 1e-6)
         yp[j] = y[j] + dj
         dj = yp[j] - y[j]  # the step actually taken, exactly representable
-        rhs(yp, p, rigid, fp)
+        model_rhs(model, p, rigid, pm, shapes, yp, fp)
         counters[0] += 1
         for i in range(n):
             J[i, j] = (fp[i] - f[i]) / dj
@@ -144,10 +166,11 @@ def _factor(J, hh, LUr, pivr, LUc, pivc, mu_real, mu_complex):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _newton(y, hh, Z0, scale, tol, LUr, pivr, LUc, pivc, p, rigid, counters, Z, T, TI, mu_real, mu_complex,
-            W, F, dW, ytmp, fr, fc):
+def _newton(model, p, rigid, pm, shapes, y, hh, Z0, scale, tol, LUr, pivr, LUc, pivc, counters, Z, T, TI, mu_real,
+            mu_complex, W, F, dW, ytmp, fr, fc):
     """scipy's ``solve_collocation_system``: simplified Newton iterations on the transformed
-    stage increments ``W = TI Z``.  Writes ``Z``; returns ``(converged, n_iter, rate)``.
+    stage increments ``W = TI Z`` of ``model``'s right-hand side (:func:`model_rhs`).  Writes ``Z``;
+    returns ``(converged, n_iter, rate)``.
     ``W, F, dW`` (3 x n), ``ytmp, fr`` (n) and ``fc`` (n, complex) are work arrays."""
     n = y.shape[0]
     for i in range(3):
@@ -168,7 +191,7 @@ def _newton(y, hh, Z0, scale, tol, LUr, pivr, LUc, pivc, p, rigid, counters, Z, 
         for i in range(3):
             for k in range(n):
                 ytmp[k] = y[k] + Z[i, k]
-            rhs(ytmp, p, rigid, F[i])
+            model_rhs(model, p, rigid, pm, shapes, ytmp, F[i])
             counters[0] += 1
             for k in range(n):
                 if not math.isfinite(F[i, k]):
@@ -221,6 +244,28 @@ def _predict_factor(h_abs, h_abs_old, error_norm, error_norm_old):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _model_events(model, p, rigid, pm, shapes, y, f, theta_min, mu_max, g):
+    """The event functions of ``model`` (the modal kernel's two; the others stay 1, never crossing)."""
+    if model == MODEL_MODAL:
+        for e in range(g.shape[0]):
+            g[e] = 1.0
+        KM.event_functions(y, pm, shapes, theta_min, g)
+    else:
+        _events(y, f, p, theta_min, mu_max, g)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _model_scale(model, p, y, y_new, rtol, atol, scale):
+    """The error weights: the rigid kernel's ``core.layout.error_scale`` (with the sliding slip
+    floor), ``atol + rtol max(|y_k|, |y_new_k|)`` for the modal kernel (its DOP853 loop's)."""
+    if model == MODEL_MODAL:
+        for c in range(y.shape[0]):
+            scale[c] = atol + max(abs(y[c]), abs(y_new[c])) * rtol
+    else:
+        error_scale(y, y_new, p, rtol, atol, True, scale)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def radau_chunk(
     t, y, f, h, t_end, t_stop, max_steps, p, rigid, rtol, atol, h_max,
     theta_min, mu_max, out_dt, out_t, out_y, n_out, counters,
@@ -233,11 +278,37 @@ def radau_chunk(
     ``counters`` = [rhs evaluations, accepted steps, rejected steps], the event state as the
     last sample).  ``J ... memory`` is the work set of :func:`new_work`.
 
-    Returns ``(status, t, h, n_out)``.
+    Returns ``(status, t, h, n_out)``: :func:`radau_loop` on the rigid-body kernel.
     """
+    # sliding: the slip velocity's columns (6, 7) are refreshed alone when J ages
+    j0 = 0
+    j1 = 0
+    if y.shape[0] == N_SLIDING and int(p[P_CONTACT_STATE]) == SLIDING:
+        j0 = 6
+        j1 = 8
+    return radau_loop(MODEL_RIGID, p, rigid, np.zeros(KM.N_PM), np.zeros((0, N_SHAPE_COLUMNS)), j0, j1,
+                      t, y, f, h, t_end, t_stop, max_steps, rtol, atol, h_max, theta_min, mu_max, out_dt, out_t,
+                      out_y, n_out, counters, J, LUr, pivr, LUc, pivc, Q, y_old, memory, C, E, T, TI, P, mu_real,
+                      mu_complex)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def radau_loop(
+    model, p, rigid, pm, shapes, partial_j0, partial_j1,
+    t, y, f, h, t_end, t_stop, max_steps, rtol, atol, h_max,
+    theta_min, mu_max, out_dt, out_t, out_y, n_out, counters,
+    J, LUr, pivr, LUc, pivc, Q, y_old, memory,
+    C, E, T, TI, P, mu_real, mu_complex,
+):
+    """The Radau IIA loop of :func:`radau_chunk` for ``model`` (:data:`MODEL_RIGID`: the parameters
+    ``p, rigid``; :data:`MODEL_MODAL`: ``pm, shapes``, ``core.modal``'s floating frame, its events
+    theta_min and the normal force); ``partial_j0 < partial_j1``: the Jacobian's columns refreshed
+    alone when it ages (the sliding slip velocity's), none if equal. One loop for both models
+    (a model switch in the right-hand side, the events and the error weights) rather than a
+    function argument: numba caches no function that takes another as an argument."""
     n = y.shape[0]
     newton_tol = max(10.0 * EPS / rtol, min(0.03, math.sqrt(rtol)))
-    sliding = n == N_SLIDING and int(p[P_CONTACT_STATE]) == SLIDING
+    partial = partial_j1 > partial_j0
     Z0 = np.zeros((3, n))
     Z = np.zeros((3, n))
     y_new = np.empty(n)
@@ -256,13 +327,13 @@ def radau_chunk(
     nw_fr = np.empty(n)
     nw_fc = np.empty(n, dtype=np.complex128)
     if memory[M_HAVE_J] == 0.0:
-        jacobian(y, f, p, rigid, J, counters)
+        jacobian_columns(model, p, rigid, pm, shapes, y, f, J, counters, 0, n)
         memory[M_HAVE_J] = 1.0
         memory[M_PARTIAL] = 0.0
         memory[M_CURRENT_JAC] = 1.0
         memory[M_LU_VALID] = 0.0
 
-    _events(y, f, p, theta_min, mu_max, g_old)
+    _model_events(model, p, rigid, pm, shapes, y, f, theta_min, mu_max, g_old)
     steps = 0
     h_abs = h
     while steps < max_steps:
@@ -314,7 +385,7 @@ def radau_chunk(
                 for i in range(3):
                     for k in range(n):
                         Z0[i, k] = 0.0
-            error_scale(y, y, p, rtol, atol, True, scale)
+            _model_scale(model, p, y, y, rtol, atol, scale)
             converged = False
             while not converged:
                 if not lu_valid:
@@ -322,13 +393,13 @@ def radau_chunk(
                         break
                     lu_valid = True
                     lu_h = hh
-                converged, n_iter, rate = _newton(y, hh, Z0, scale, newton_tol, LUr, pivr, LUc, pivc, p, rigid,
-                                                  counters, Z, T, TI, mu_real, mu_complex,
+                converged, n_iter, rate = _newton(model, p, rigid, pm, shapes, y, hh, Z0, scale, newton_tol, LUr,
+                                                  pivr, LUc, pivc, counters, Z, T, TI, mu_real, mu_complex,
                                                   nw_W, nw_F, nw_dW, nw_y, nw_fr, nw_fc)
                 if not converged:
                     if current_jac:
                         break
-                    jacobian(y, f, p, rigid, J, counters)
+                    jacobian_columns(model, p, rigid, pm, shapes, y, f, J, counters, 0, n)
                     memory[M_PARTIAL] = 0.0
                     current_jac = True
                     lu_valid = False
@@ -346,13 +417,13 @@ def radau_chunk(
             for k in range(n):
                 if not math.isfinite(y_new[k]):
                     finite = False
-            error_scale(y, y_new, p, rtol, atol, True, scale)
+            _model_scale(model, p, y, y_new, rtol, atol, scale)
             error_norm = _rms_norm(err_v, scale) if finite else np.inf
             safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
             if rejected and error_norm > 1.0 and finite:
                 for k in range(n):
                     ytmp[k] = y[k] + err_v[k]
-                rhs(ytmp, p, rigid, err_v)
+                model_rhs(model, p, rigid, pm, shapes, ytmp, err_v)
                 counters[0] += 1
                 for k in range(n):
                     err_v[k] += ZE[k]
@@ -378,18 +449,18 @@ def radau_chunk(
             factor = 1.0
         else:
             lu_valid = False
-        rhs(y_new, p, rigid, f_new)
+        model_rhs(model, p, rigid, pm, shapes, y_new, f_new)
         counters[0] += 1
-        if recompute_jac and sliding and memory[M_PARTIAL] < PARTIAL_MAX:
+        if recompute_jac and partial and memory[M_PARTIAL] < PARTIAL_MAX:
             # the stiffness of sliding is the friction's direction, d(v_P')/d(v_P) ~ mu N /
             # (m_eff |v_P|): refresh those two columns only; a Newton failure on this J brings
             # a full one (current_jac stays False). Measured: 1.5 % fewer rhs evaluations over
             # the toy's spin with mu = 0.5 (9.66 M against 9.81 M with full refreshes)
-            jacobian_columns(y_new, f_new, p, rigid, J, counters, 6, 8)
+            jacobian_columns(model, p, rigid, pm, shapes, y_new, f_new, J, counters, partial_j0, partial_j1)
             memory[M_PARTIAL] += 1.0
             current_jac = False
         elif recompute_jac:
-            jacobian(y_new, f_new, p, rigid, J, counters)
+            jacobian_columns(model, p, rigid, pm, shapes, y_new, f_new, J, counters, 0, n)
             memory[M_PARTIAL] = 0.0
             current_jac = True
         else:
@@ -409,14 +480,22 @@ def radau_chunk(
         memory[M_CURRENT_JAC] = 1.0 if current_jac else 0.0
         memory[M_LU_VALID] = 1.0 if lu_valid else 0.0
 
-        _events(y_new, f_new, p, theta_min, mu_max, g_new)
-        t_event, status = locate_events(DENSE_RADAU, Q, y_old, t, hh, g_old, g_new, p, rigid, theta_min,
-                                        mu_max, counters)
+        _model_events(model, p, rigid, pm, shapes, y_new, f_new, theta_min, mu_max, g_new)
+        if model == MODEL_MODAL:
+            t_event, status = KM.locate_events(DENSE_RADAU, Q, y_old, t, hh, g_old, g_new, pm, shapes, theta_min,
+                                               counters)
+        else:
+            t_event, status = locate_events(DENSE_RADAU, Q, y_old, t, hh, g_old, g_new, p, rigid, theta_min,
+                                            mu_max, counters)
         t_lim = min(t_new, t_event)
         n_out = emit_samples(DENSE_RADAU, Q, y_old, t, hh, t_lim, out_dt, out_t, out_y, n_out)
         if status != RUNNING:
-            n_out = finish_at_event(DENSE_RADAU, Q, y_old, t, hh, t_event, y, f, p, rigid, counters, out_t, out_y,
-                                    n_out, ytmp)
+            if model == MODEL_MODAL:
+                n_out = KM.finish_at_event(DENSE_RADAU, Q, y_old, t, hh, t_event, y, f, pm, shapes, counters,
+                                           out_t, out_y, n_out, ytmp)
+            else:
+                n_out = finish_at_event(DENSE_RADAU, Q, y_old, t, hh, t_event, y, f, p, rigid, counters, out_t,
+                                        out_y, n_out, ytmp)
             # the state moved inside the step: the controller starts afresh
             memory[M_HAVE_SOL] = 0.0
             memory[M_CURRENT_JAC] = 0.0
