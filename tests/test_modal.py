@@ -86,9 +86,17 @@ def test_paraboloid_as_one_shape_equals_the_symbolic_kernel(rotary):
     basis = build_basis(cfg)
     assert basis.names == ("w1",)
     assert basis.shapes[0, KM.SHAPE_STIFFNESS] == pytest.approx(paraboloid_stiffness(cfg), rel=1e-15)
+    _against_the_symbolic_kernel(cfg, basis, seed=3)
+
+
+def _against_the_symbolic_kernel(cfg, basis, seed, without=None):
+    """The floating-frame kernel's rates and contact force against the generated kernel's at six
+    states off the preset's start, to 1e-11 of each vector's size. ``without``: a copy of the kernel's
+    parameters with a term switched off, whose rates must differ by more than 1e-7 (the term is
+    resolved by the comparison)."""
     pm = kernel_parameters(cfg)
     p = parameter_vector(cfg)
-    rng = np.random.default_rng(3)
+    rng = np.random.default_rng(seed)
     info = np.empty(KM.N_INFO)
     for _ in range(6):
         y = initial_state(cfg)
@@ -101,17 +109,24 @@ def test_paraboloid_as_one_shape_equals_the_symbolic_kernel(rotary):
         force = np.empty(3)
         CI.force_of(y, want, p, force)
         assert np.max(np.abs(info[:3] - force)) <= 1e-11 * np.max(np.abs(force))
+        if without is not None:
+            KM.rhs(y, without, basis.shapes, got, info)
+            assert np.max(np.abs(got - want)) > 1e-7 * np.max(np.abs(want))
 
 
-#: the run-time dissipation models on top of the paper's moments (the rolling lengths a few 1e-4 R,
+def _dissipation_cases(mu_scale, viscosity):
+    """The run-time dissipation models: rolling lengths ``mu_scale`` x (3, 7, 2)e-5 m, the air at
+    ``viscosity`` [Pa s] (its kinematic viscosity 100x the air's for the boundary-layer option)."""
+    mu = {f"dissipation.rolling_mu{i + 1}": mu_scale * v for i, v in enumerate((3e-5, 7e-5, 2e-5))}
+    air = {"dissipation.model": "air", "dissipation.air_viscosity": viscosity}
+    return {"rolling_resistance": {"dissipation.model": "rolling_resistance", **mu}, "air": air,
+            "air_boundary_layer": {**air, "dissipation.air_kinematic_viscosity": 1.5e-3,
+                                   "dissipation.air_boundary_layer": True}}
+
+
+#: the models on top of the paper's moments for the kernel check (the rolling lengths a few 1e-4 R,
 #: the air's viscosity 1e4 x the air's so that its moment is not lost in the round-off of the rest)
-DISSIPATION_CASES = {
-    "rolling_resistance": {"dissipation.model": "rolling_resistance", "dissipation.rolling_mu1": 3e-5,
-                           "dissipation.rolling_mu2": 7e-5, "dissipation.rolling_mu3": 2e-5},
-    "air": {"dissipation.model": "air", "dissipation.air_viscosity": 0.18},
-    "air_boundary_layer": {"dissipation.model": "air", "dissipation.air_viscosity": 0.18,
-                           "dissipation.air_kinematic_viscosity": 1.5e-3, "dissipation.air_boundary_layer": True},
-}
+DISSIPATION_CASES = _dissipation_cases(1.0, 0.18)
 
 
 @pytest.mark.parametrize("case", sorted(DISSIPATION_CASES))
@@ -124,26 +139,9 @@ def test_paraboloid_as_one_shape_with_a_dissipation_model_equals_the_symbolic_ke
     share is resolved: without it (the paper's moments only) the rates are off by 1.1e-3 (rolling
     resistance) to 0.3 and 0.98 (air) of their size, four orders and more above the tolerance."""
     cfg = _cfg(dissipation__beta=100.0).replace(DISSIPATION_CASES[case])
-    basis = build_basis(cfg)
-    pm = kernel_parameters(cfg)
-    p = parameter_vector(cfg)
-    pm_plain = pm.copy()
-    pm_plain[KM.PM_DISS_MODEL] = 0.0
-    rng = np.random.default_rng(5)
-    info = np.empty(KM.N_INFO)
-    for _ in range(6):
-        y = initial_state(cfg)
-        y[2:10] += rng.normal(size=8) * np.array([1, 0.2, 1, 1e-3, 0.5, 0.5, 0.5, 0.1])
-        want = np.empty(11)
-        CI.rhs(y, p, False, want)
-        got = np.empty(11)
-        KM.rhs(y, pm, basis.shapes, got, info)
-        assert np.max(np.abs(got - want)) <= 1e-11 * np.max(np.abs(want))
-        force = np.empty(3)
-        CI.force_of(y, want, p, force)
-        assert np.max(np.abs(info[:3] - force)) <= 1e-11 * np.max(np.abs(force))
-        KM.rhs(y, pm_plain, basis.shapes, got, info)
-        assert np.max(np.abs(got - want)) > 1e-7 * np.max(np.abs(want))
+    plain = kernel_parameters(cfg)
+    plain[KM.PM_DISS_MODEL] = 0.0  # the paper's moments only
+    _against_the_symbolic_kernel(cfg, build_basis(cfg), seed=5, without=plain)
 
 
 def test_no_shape_is_the_rigid_disk():
@@ -388,9 +386,14 @@ def test_energy_is_conserved_without_dissipation():
 def test_energy_balance_with_dissipation():
     """The dissipative moments and the modal damping (zeta = 0.02): energy + dissipated work stays
     to 1e-9 of the energy (measured 8.4e-15) while the dissipated work grows to 7.9 % of it."""
-    cfg = _free(4, dissipative=True)
+    _check_energy_balance(_free(4, dissipative=True), seed=12)
+
+
+def _check_energy_balance(cfg, seed):
+    """7 coordinates excited off the steady motion at 20 deg, 0.5 s: the dissipated work exceeds 1e-3
+    of the energy and energy + dissipated work stays to 1e-9 of it."""
     basis = build_basis(cfg)
-    y0 = _state(cfg, basis, np.random.default_rng(12), q_scale=2e-5, qd_scale=5e-3, theta=math.radians(20.0))
+    y0 = _state(cfg, basis, np.random.default_rng(seed), q_scale=2e-5, qd_scale=5e-3, theta=math.radians(20.0))
     _, Y = _integrate(cfg, basis, y0, 0.5)
     E = _energies(cfg, basis, Y)
     D = Y[:, -1]
@@ -400,13 +403,7 @@ def test_energy_balance_with_dissipation():
 
 #: the models strong enough to take more than 1e-3 of the energy in 0.5 s, weak enough to keep the
 #: disk on the table (the kernel checks' 0.18 Pa s lifts it): rolling lengths 10x, air 0.005 Pa s
-ENERGY_CASES = {
-    "rolling_resistance": {"dissipation.model": "rolling_resistance", "dissipation.rolling_mu1": 3e-4,
-                           "dissipation.rolling_mu2": 7e-4, "dissipation.rolling_mu3": 2e-4},
-    "air": {"dissipation.model": "air", "dissipation.air_viscosity": 0.005},
-    "air_boundary_layer": {"dissipation.model": "air", "dissipation.air_viscosity": 0.005,
-                           "dissipation.air_kinematic_viscosity": 1.5e-3, "dissipation.air_boundary_layer": True},
-}
+ENERGY_CASES = _dissipation_cases(10.0, 0.005)
 
 
 @pytest.mark.parametrize("case", sorted(ENERGY_CASES))
@@ -416,14 +413,7 @@ def test_energy_balance_with_a_dissipation_model(case):
     dissipated work stays to 1e-9 of the energy over 0.5 s (measured 1.2e-14 to 1.8e-14), while the
     model alone dissipates more than 1e-3 of it (0.0077, 0.019 and 0.38: the power the kernel
     reports is the work the moments do)."""
-    cfg = _free(4).replace(ENERGY_CASES[case])
-    basis = build_basis(cfg)
-    y0 = _state(cfg, basis, np.random.default_rng(13), q_scale=2e-5, qd_scale=5e-3, theta=math.radians(20.0))
-    _, Y = _integrate(cfg, basis, y0, 0.5)
-    E = _energies(cfg, basis, Y)
-    D = Y[:, -1]
-    assert D[-1] > 1e-3 * abs(E[0])
-    assert np.max(np.abs(E + D - E[0])) <= 1e-9 * abs(E[0])
+    _check_energy_balance(_free(4).replace(ENERGY_CASES[case]), seed=13)
 
 
 def test_a_free_plate_run_with_the_modes_integrated_takes_every_dissipation_model():

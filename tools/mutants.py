@@ -266,10 +266,10 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("modal_rolling_resistance_power_lost", "../core/modal.py",
            "        power += normal * (gm[0] * fd + gm[1] * td + gm[2] * pd)\n", "",
            "several modes, rolling resistance: its power left out of the dissipated work"),
-    Mutant("modal_radau_event_bisection_reversed", "../core/modal.py",
+    Mutant("modal_event_bisection_reversed", "../core/modal.py",
            "            if g_mid[e] > 0.0:\n                lo = mid",
            "            if g_mid[e] <= 0.0:\n                lo = mid",
-           "several modes, Radau: the bisection that locates an event on the step's collocation polynomial "
+           "several modes: the bisection that locates an event on a step's dense output (both integrators') "
            "keeps the wrong half (the event placed at the step's end, not at the crossing)"),
     Mutant("basis_stiffness_in_hertz", "../basis.py",
            "K = mass * mode.omega**2", "K = 4.0 * mass * mode.omega**2",

@@ -44,7 +44,17 @@ import numba
 import numpy as np
 
 from eulerdisk.core._sgn import sgn_treated
-from eulerdisk.core.integrate import DOP_A, DOP_A_EXTRA, DOP_B, DOP_D, DOP_E3, DOP_E5, _dense_eval, dense_eval
+from eulerdisk.core.integrate import (
+    DENSE_DOP853,
+    DOP_A,
+    DOP_A_EXTRA,
+    DOP_B,
+    DOP_D,
+    DOP_E3,
+    DOP_E5,
+    _dense_eval,
+    dense_eval,
+)
 from eulerdisk.core.layout import air_coefficient_of
 from eulerdisk.core.linalg import _solve_general, _solve_spd
 
@@ -529,27 +539,8 @@ def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol
                     F[3 + r, c] = hh * acc
         t_event = np.inf
         status = RUNNING
-        if crossed:
-            # the earliest crossing, by bisection of each event function on the dense output
-            for e in range(2):
-                if not (g_old[e] > 0.0 and g_new[e] <= 0.0):
-                    continue
-                lo = 0.0
-                hi = 1.0
-                for _ in range(60):
-                    mid = 0.5 * (lo + hi)
-                    _dense_eval(F, y, mid, ytmp)
-                    rhs(ytmp, pm, shapes, ftmp, info)
-                    counters[0] += 1
-                    val = ytmp[3] - theta_min if e == 0 else info[I_FORCE + 2]
-                    if val > 0.0:
-                        lo = mid
-                    else:
-                        hi = mid
-                te = t + hi * hh
-                if te < t_event:
-                    t_event = te
-                    status = THETA_MIN if e == 0 else CONTACT_LOST
+        if crossed:  # the earliest crossing, by bisection of each event function on the dense output
+            t_event, status = locate_events(DENSE_DOP853, F, y, t, hh, g_old, g_new, pm, shapes, theta_min, counters)
         t_lim = min(t_new, t_event)
         while n_out < out_t.shape[0] and n_out * out_dt <= t_lim:
             ts = n_out * out_dt
@@ -557,16 +548,8 @@ def integrate_chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol
             out_t[n_out] = ts
             n_out += 1
         if status != RUNNING:
-            _dense_eval(F, y, (t_event - t) / hh, ytmp)
-            for c in range(n):
-                y[c] = ytmp[c]
-            rhs(y, pm, shapes, f, info)
-            counters[0] += 1
-            if n_out < out_t.shape[0]:
-                out_t[n_out] = t_event
-                for c in range(n):
-                    out_y[n_out, c] = y[c]
-                n_out += 1
+            n_out = finish_at_event(DENSE_DOP853, F, y, t, hh, t_event, y, f, pm, shapes, counters, out_t,
+                                    out_y, n_out, ytmp)
             return status, t_event, h_next, n_out
         for c in range(n):
             y[c] = y_new[c]
