@@ -503,20 +503,25 @@ def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: boo
             if rc != 0:
                 raise ScriptError(f"kernel generation failed (exit {rc}); see {work / 'codegen.log'}:\n{log[-2000:]}")
         out.kernels_changed = _kernel_body(generated) != before
-        # compile the rigid run's kernels into the copy's numba cache before the tests: the first
-        # test would otherwise pay that compilation inside its 60 s limit (on a loaded machine it
-        # did not fit, and a timeout is no verdict); whatever the mutant breaks, the tests report
-        code = ("import eulerdisk\n"
-                f"assert eulerdisk.__file__.startswith({str(src)!r}), eulerdisk.__file__\n"
-                "from eulerdisk.sweeps.worker import warm_up\n"
-                "warm_up()\n")
-        t0 = time.perf_counter()
-        rc, log = _run([sys.executable, "-c", code], env, work, limits.step_s, work / "warm_up.log",
-                       limits.memory_gb)
-        out.codegen_s += time.perf_counter() - t0
-        if rc != 0:
-            how = "timed out" if rc is None else f"exit {rc}"
-            raise ScriptError(f"compiling the kernels failed ({how}); see {work / 'warm_up.log'}:\n{log[-2000:]}")
+        # regenerated kernels: compile the rigid run's into the copy's numba cache before the tests.
+        # Their first test (test_newton_euler's, a simulate) would otherwise pay that compilation
+        # inside its 60 s limit (on a loaded machine it did not fit, and a timeout is no verdict);
+        # the same compilation, moved. A mutant outside model/ skips it: its first tests (test_modal,
+        # test_stick, ...) compile only their own kernels, which fit (and a warm-up there cost ~50 s
+        # each, ~11 min of CI). Whatever the mutant breaks, the tests report.
+        if mutant is None or not mutant.file.startswith("../"):
+            code = ("import eulerdisk\n"
+                    f"assert eulerdisk.__file__.startswith({str(src)!r}), eulerdisk.__file__\n"
+                    "from eulerdisk.sweeps.worker import warm_up\n"
+                    "warm_up()\n")
+            t0 = time.perf_counter()
+            rc, log = _run([sys.executable, "-c", code], env, work, limits.step_s, work / "warm_up.log",
+                           limits.memory_gb)
+            out.codegen_s += time.perf_counter() - t0
+            if rc != 0:
+                how = "timed out" if rc is None else f"exit {rc}"
+                raise ScriptError(f"compiling the kernels failed ({how}); see {work / 'warm_up.log'}:\n"
+                                  f"{log[-2000:]}")
         if mutant is None and out.kernels_changed:
             raise ScriptError("regenerating the unmutated model changed the kernels: run `make regen` first")
         junit = work / "junit.xml"
