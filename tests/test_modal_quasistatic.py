@@ -181,7 +181,8 @@ def test_the_reduced_modes_agree_with_the_integrated_modes_to_the_reductions_ord
 
 def test_radau_integrates_a_stiff_disks_modes_to_the_reductions_order():
     """The toy's modes integrated by Radau (implicit: once the start's free vibration has decayed its
-    steps follow the rolling, not the 45 kHz mode's stability bound that holds DOP853's at 12 us) over
+    steps follow the rolling, not the 45 kHz mode's stability bound, h omega < 3.3, i.e. 12 us; DOP853
+    averaged 17 us over 2 s in benchmarks/bench_modes_integrators.py) over
     2 s, 100x the span above, at the toy's own modal damping zeta = 0.0063: the coordinates agree with
     the reduction to 2x its order 2 zeta sqrt(eps) = 2.1e-5 (measured 2.7e-5), the rates to 2x too, the
     normal force to 10x W/R (the modes' feedback; measured 8.1e-7)."""
