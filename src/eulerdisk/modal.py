@@ -266,15 +266,17 @@ def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None
     theta_min = math.radians(cfg.run.theta_min_deg)
     h_max = cfg.solver.max_step or np.inf
     bar = progress_bar if progress_bar is not None else _NoProgress()
+    cp = KM.rolling_contact()
     wall0 = time.perf_counter()
     status, message = "failed", ""
     n_chunks = 200
     if method == "radau":
         from eulerdisk.core import radau as RD
 
-        def chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, rtol, atol, h_max, theta_min, dt, out_t, out_y,
-                  n_out, counters, *extra):
-            # core.radau's loop on the floating-frame kernel (the rigid kernel's parameters unused)
+        def chunk(t, y, f, h, t_end, t_stop, max_steps, pm, shapes, cp, rtol, atol, h_max, theta_min, dt, out_t,
+                  out_y, n_out, counters, *extra):
+            # core.radau's loop on the floating-frame kernel (the rigid kernel's parameters unused; its
+            # contact is the bilateral rolling one)
             return RD.radau_loop(RD.MODEL_MODAL, np.zeros(1), False, pm, shapes, 0, 0, t, y, f, h, t_end, t_stop,
                                  max_steps, rtol, atol, h_max, theta_min, 0.0, dt, out_t, out_y, n_out, counters,
                                  *extra)
@@ -287,7 +289,7 @@ def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None
     try:
         for i in range(1, n_chunks + 1):
             t_stop = t_end * i / n_chunks if i < n_chunks else t_end
-            code, t, h, n_out = chunk(t, y, f, h, t_end, t_stop, 10**9, pm, shapes, cfg.solver.rtol,
+            code, t, h, n_out = chunk(t, y, f, h, t_end, t_stop, 10**9, pm, shapes, cp, cfg.solver.rtol,
                                       cfg.solver.atol, h_max, theta_min, dt, out_t, out_y, n_out, counters, *extra)
             bar.update(t)
             if code != KM.RUNNING and code != KM.COMPLETED:
