@@ -36,6 +36,7 @@ from eulerdisk.basis import build_basis, kernel_parameters, paraboloid_stiffness
 from eulerdisk.config import Config, ConfigError, parameter_vector
 from eulerdisk.core import integrate as CI
 from eulerdisk.core import modal as KM
+from eulerdisk.core import modal_contact as KC
 from eulerdisk.simulation import initial_state
 
 #: the paper's disk, the regularised moment law (the free-plate run's), no dissipation unless asked
@@ -358,8 +359,9 @@ def _integrate(cfg, basis, y, t_end, out_dt=1e-3, rtol=1e-11, atol=1e-13):
     n = int(t_end / out_dt) + 2
     out_t, out_y = np.empty(n), np.empty((n, y.size))
     counters = np.zeros(3, dtype=np.int64)
-    status, t, h, n_out = KM.integrate_chunk(0.0, y, f, 1e-5, t_end, t_end, 10**8, pm, basis.shapes, rtol, atol,
-                                             np.inf, 1e-3, out_dt, out_t, out_y, 0, counters, *KM.TABLES)
+    status, t, h, n_out = KC.integrate_chunk(0.0, y, f, 1e-5, t_end, t_end, 10**8, pm, basis.shapes,
+                                             KC.rolling_contact(), rtol, atol, np.inf, 1e-3, out_dt, out_t, out_y, 0,
+                                             counters, *KC.TABLES)
     assert status == KM.COMPLETED
     return out_t[:n_out], out_y[:n_out]
 
@@ -628,8 +630,8 @@ def test_a_stiff_disk_with_the_modes_integrated_is_refused_before_it_starts():
 
 @pytest.mark.parametrize("changes, field", [
     ({"model.basis": "free-plate"}, "dissipation.sgn"),  # the preset's exact law
-    ({"model.basis": "free-plate", "dissipation.sgn": "tanh", "contact.model": "coulomb", "contact.mu": 0.5},
-     "contact.model"),
+    ({"model.basis": "free-plate", "dissipation.sgn": "tanh", "contact.model": "coulomb", "contact.mu": 0.5,
+      "solver.method": "radau"}, "solver.method"),
     ({"model.basis": "free-plate", "dissipation.sgn": "tanh", "model.rigid": True}, "model.rigid"),
 ])
 def test_what_the_free_plate_run_does_not_build_is_a_config_error(changes, field):

@@ -19,12 +19,13 @@ from eulerdisk.assumptions import model_warnings
 from eulerdisk.basis import Basis, build_basis, kernel_parameters
 from eulerdisk.config import Config, ConfigError
 from eulerdisk.core import modal as KM
+from eulerdisk.core import modal_contact as KC
 from eulerdisk.result import SUMMARY_KEYS, VARIABLES, Column, Columns, Result, dataset_attributes
 
-__all__ = ["EXPLICIT_STEP_BUDGET", "FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "ModalSteadyState", "check_explicit_cost",
-           "check_supported", "choose_method", "contact_frame_rates", "explicit_steps", "integrate_modal", "outputs",
-           "quasi_static_result", "quasistatic_modal_warning", "result_from_samples", "simulate_free_plate",
-           "steady_rolling"]
+__all__ = ["EXPLICIT_STEP_BUDGET", "FIRST_ORDER_LIMIT", "MODAL_VARIABLES", "ModalSteadyState", "assemble_result",
+           "check_explicit_cost", "check_supported", "choose_method", "contact_frame_rates", "contact_point",
+           "explicit_steps", "integrate_modal", "outputs", "quasi_static_result", "quasistatic_modal_warning",
+           "result_from_samples", "simulate_free_plate", "steady_rolling"]
 
 STATUS = {KM.COMPLETED: "completed", KM.THETA_MIN: "theta_min", KM.CONTACT_LOST: "contact_lost",
           KM.FAILED: "failed"}
@@ -169,7 +170,8 @@ def check_supported(cfg: Config, method: str | None = None) -> None:
     dissipation model the rigid disk takes (the dissipative moments act on the floating frame and load
     no mode, as in the integrated route); the modes integrated (``dop853`` or ``radau``) take the rolling
     contact, the smooth moment laws and every dissipation model (constant moment, rolling resistance,
-    air)."""
+    air), and with ``dop853`` the unilateral contact (``contact.model = "coulomb"``, Coulomb's exact
+    law; ``eulerdisk.modal_contact``) with the constant moment or the air's."""
     if cfg.model.basis != "free-plate":
         return
     if cfg.solver.method not in ("auto", "dop853", "radau", "quasistatic"):
@@ -186,10 +188,20 @@ def check_supported(cfg: Config, method: str | None = None) -> None:
                                         "allowed: 0 with model.basis = free-plate (the modes start at rest)")
     if method is None or method == "quasistatic":
         return
-    if cfg.contact.model != "rolling":
-        raise ConfigError("contact.model", f"{cfg.contact.model!r} is not built for model.basis = free-plate with "
-                                           f"the modes integrated; allowed: rolling (its lift-off ends the run, "
-                                           f"status contact_lost), or solver.method = quasistatic")
+    if cfg.contact.model == "coulomb":  # the unilateral contact (eulerdisk.modal_contact)
+        if method != "dop853":
+            raise ConfigError("solver.method", f"{method!r} with contact.model = coulomb and model.basis = free-plate "
+                                               f"is not built; allowed: dop853 (the modes integrated through the "
+                                               f"contact's transitions), quasistatic (the rigid disk's contact)")
+        if cfg.contact.friction != "exact":
+            raise ConfigError("contact.friction", f"{cfg.contact.friction!r} with model.basis = free-plate and the "
+                                                  f"modes integrated is not built; allowed: exact (Coulomb's law), "
+                                                  f"or solver.method = quasistatic")
+        if cfg.dissipation.model == "rolling_resistance":
+            raise ConfigError("dissipation.model", "rolling_resistance with contact.model = coulomb and the free "
+                                                   "plate's modes integrated is not built (its moment would need the "
+                                                   "sliding normal force inside the solve); allowed: constant_moment, "
+                                                   "air, or solver.method = quasistatic")
     if cfg.dissipation.sgn not in ("tanh", "algebraic"):
         raise ConfigError("dissipation.sgn", f"{cfg.dissipation.sgn!r} (the set-valued law) is not built for "
                                              f"model.basis = free-plate with the modes integrated; allowed: tanh, "
@@ -240,7 +252,7 @@ def check_explicit_cost(cfg: Config, basis: Basis) -> None:
 
 def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None, method: str = "dop853"):
     """Integrate from the rigid disk's initial state ``y0`` (``simulation.initial_state``; the modes
-    start at rest) with ``method`` (``dop853``: ``core.modal.integrate_chunk``; ``radau``:
+    start at rest) with ``method`` (``dop853``: ``core.modal_contact.integrate_chunk``; ``radau``:
     ``core.radau.radau_loop`` on the same kernel); returns ``(t, Y, status, message, counters, wall_s)``: what was
     computed, also on Ctrl-C (status ``interrupted``). ``progress_bar``: an object with ``update(t)``
     and ``close()``."""
@@ -266,7 +278,7 @@ def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None
     theta_min = math.radians(cfg.run.theta_min_deg)
     h_max = cfg.solver.max_step or np.inf
     bar = progress_bar if progress_bar is not None else _NoProgress()
-    cp = KM.rolling_contact()
+    cp = KC.rolling_contact()
     wall0 = time.perf_counter()
     status, message = "failed", ""
     n_chunks = 200
@@ -284,8 +296,8 @@ def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None
         extra = (*RD.new_work(y.size), RD.RADAU_C, RD.RADAU_E, RD.RADAU_T, RD.RADAU_TI, RD.RADAU_P, RD.MU_REAL,
                  RD.MU_COMPLEX)  # its memory between chunks, then its coefficients
     else:
-        chunk = KM.integrate_chunk
-        extra = KM.TABLES
+        chunk = KC.integrate_chunk
+        extra = KC.TABLES
     try:
         for i in range(1, n_chunks + 1):
             t_stop = t_end * i / n_chunks if i < n_chunks else t_end
@@ -315,6 +327,15 @@ def integrate_modal(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=None
     return out_t[:n_out].copy(), out_y[:n_out].copy(), status, message, counters, wall
 
 
+def contact_point(R: float, x1, y1, phi, theta, rim) -> np.ndarray:
+    """``(n, 2)``: the table coordinates of the deformed rim's lowest point, ``r1 + rho`` (``core.modal``),
+    ``rim`` the columns (W, W_a, R delta, ...)."""
+    e1 = np.column_stack([np.cos(phi), np.sin(phi)])
+    eP = np.column_stack([np.sin(phi) * np.cos(theta), -np.cos(phi) * np.cos(theta)])
+    a3 = np.column_stack([np.sin(phi) * np.sin(theta), -np.cos(phi) * np.sin(theta)])
+    return np.column_stack([x1, y1]) + R * eP + rim[:, 0:1] * a3 + rim[:, 2:3] * e1
+
+
 def outputs(cfg: Config, basis: Basis, Y: np.ndarray) -> dict[str, np.ndarray]:
     """The derived variables at each sample (forces, energies, rim quantities)."""
     pm = kernel_parameters(cfg)
@@ -334,11 +355,7 @@ def outputs(cfg: Config, basis: Basis, Y: np.ndarray) -> dict[str, np.ndarray]:
     strain = 0.5 * shapes[:, KM.SHAPE_STIFFNESS] * q**2
     elastic = strain.sum(axis=1)
     z1 = R * np.sin(theta) - rim[:, 0] * np.cos(theta)
-    # the contact point: the deformed rim's lowest point, r1 + rho (core.modal)
-    e1 = np.column_stack([np.cos(phi), np.sin(phi)])
-    eP = np.column_stack([np.sin(phi) * np.cos(theta), -np.cos(phi) * np.cos(theta)])
-    a3 = np.column_stack([np.sin(phi) * np.sin(theta), -np.cos(phi) * np.sin(theta)])
-    contact = Y[:, 0:2] + R * eP + rim[:, 0:1] * a3 + rim[:, 2:3] * e1
+    contact = contact_point(R, Y[:, 0], Y[:, 1], phi, theta, rim)
     Ft = np.hypot(F[:, 0], F[:, 1])
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(F[:, 2] > 0, Ft / F[:, 2], np.inf)
@@ -492,6 +509,24 @@ def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counte
     """The Result of the samples ``(t, Y)`` of :func:`integrate_modal` (integrated with ``method``)."""
     k = basis.k
     out = outputs(cfg, basis, Y)
+    coords = {"x1": Y[:, 0], "y1": Y[:, 1], "z1": out["z1"]}
+    for j, name in enumerate(("phi", "theta", "psi")):
+        coords[name] = Y[:, 2 + j]
+    for c, name in enumerate(("x1_dot", "y1_dot", "z1_dot")):
+        coords[name] = out["v1"][:, c]
+    for j, name in enumerate(("phi", "theta", "psi")):
+        coords[name + "_dot"] = Y[:, 5 + k + j]
+    return assemble_result(cfg, basis, t, coords, Y[:, 5:5 + k], Y[:, 8 + k:8 + 2 * k], out["F"], out["rim"],
+                           out["kinetic"], out["potential"], Y[:, 8 + 2 * k], status, message, counters, wall, method)
+
+
+def assemble_result(cfg: Config, basis: Basis, t, coords: dict, Q, QD, F, rim, kinetic, potential, dissipated,
+                    status, message, counters, wall, method: str, state=None) -> Result:
+    """The free-plate Result from the samples' variables: ``coords`` the centre's position and velocity and
+    the angles and their rates by name, ``Q, QD`` the modal coordinates and rates, ``F`` the contact force,
+    ``rim`` = (W, W_a, R delta, the neglected term), the kinetic and potential energies, the dissipated
+    energy; ``state``: the contact state of each sample (the friction ratio is infinite in flight)."""
+    shapes = basis.shapes
     cols: dict[str, Column] = {}
 
     def put(name, values, units=None, long_name=None):
@@ -499,40 +534,41 @@ def result_from_samples(cfg: Config, basis: Basis, t, Y, status, message, counte
         attrs = {"units": units or u, "long_name": long_name or ln}
         cols[name] = Column(("t",), np.asarray(values, dtype=float), attrs)
 
-    put("x1", Y[:, 0])
-    put("y1", Y[:, 1])
-    put("z1", out["z1"])
-    for j, name in enumerate(("phi", "theta", "psi")):
-        put(name, Y[:, 2 + j])
-        put(name + "_dot", Y[:, 5 + k + j])
-    for c, name in enumerate(("x1_dot", "y1_dot", "z1_dot")):
-        put(name, out["v1"][:, c])
+    for name in ("x1", "y1", "z1", "phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot", "x1_dot", "y1_dot",
+                 "z1_dot"):
+        put(name, coords[name])
+    strain = 0.5 * shapes[:, KM.SHAPE_STIFFNESS] * Q**2
     for j, name in enumerate(basis.names):
         mode = basis.modes[j] if basis.modes else None
         what = (f"modal coordinate of the free-plate mode ({mode.n},{mode.s}), {name.rsplit('_', 1)[1]} member "
                 f"(shape normalised to 1 at the rim), {mode.frequency_hz:.6g} Hz as a free plate") if mode else None
-        put(name, Y[:, 5 + j], "m", what)
-        put(name + "_dot", Y[:, 8 + k + j], "m/s", f"rate of {name}")
-        put("strain_energy_" + name, out["strain"][:, j], "J", f"strain energy of {name}, K q^2 / 2")
-    F = out["F"]
+        put(name, Q[:, j], "m", what)
+        put(name + "_dot", QD[:, j], "m/s", f"rate of {name}")
+        put("strain_energy_" + name, strain[:, j], "J", f"strain energy of {name}, K q^2 / 2")
     put("Fx", F[:, 0])
     put("Fy", F[:, 1])
     put("Fz", F[:, 2])
     put("normal_force", F[:, 2])
-    put("friction_force", out["friction"])
-    put("friction_ratio", out["ratio"])
-    put("contact_x", out["contact"][:, 0])
-    put("contact_y", out["contact"][:, 1])
-    put("kinetic_energy", out["kinetic"])
-    put("elastic_energy", out["elastic"])
-    put("gravity_energy", out["potential"] - out["elastic"])
-    energy = out["kinetic"] + out["potential"]
-    put("energy", energy)
-    put("dissipated", Y[:, 8 + 2 * k])
+    Ft = np.hypot(F[:, 0], F[:, 1])
+    put("friction_force", Ft)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(F[:, 2] > 0, Ft / F[:, 2], np.inf)
+    if state is not None:
+        ratio = np.where(state == KC.FLIGHT, np.inf, ratio)
+    put("friction_ratio", ratio)
+    contact = contact_point(cfg.disk.radius, coords["x1"], coords["y1"], coords["phi"], coords["theta"], rim)
+    put("contact_x", contact[:, 0])
+    put("contact_y", contact[:, 1])
+    elastic = strain.sum(axis=1)
+    put("kinetic_energy", kinetic)
+    put("elastic_energy", elastic)
+    put("gravity_energy", potential - elastic)
+    put("energy", kinetic + potential)
+    put("dissipated", dissipated)
     for c, name in enumerate(("rim_deflection", "rim_slope", "contact_shift", "neglected_gap_term")):
-        put(name, out["rim"][:, c])
-    coords = {"t": Column(("t",), np.asarray(t, dtype=float), {"units": "s", "long_name": "time"})}
-    ds = Columns(cols, coords)
+        put(name, rim[:, c])
+    tc = {"t": Column(("t",), np.asarray(t, dtype=float), {"units": "s", "long_name": "time"})}
+    ds = Columns(cols, tc)
     summary = _summary(cfg, basis, ds, status, message, counters, wall, method)
     ds.attrs.update(dataset_attributes(cfg, summary, method))
     ds.attrs.update({"basis": basis.kind, "basis_coordinates": " ".join(basis.names)})

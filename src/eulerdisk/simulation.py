@@ -850,6 +850,10 @@ def simulate(config: Config, *, progress: bool = False):
                         check_initial_contact(rigid_cfg, y0, p)
                     raw = _run_compiled(config, y0, p, progress, rigid=True)
                     return modal.quasi_static_result(config, raw, basis)
+                if config.contact.model == "coulomb":
+                    from eulerdisk import modal_contact
+
+                    return modal_contact.simulate_contact(config, y0, _Progress(config.run.t_end, progress), basis)
                 return modal.simulate_free_plate(config, y0, _Progress(config.run.t_end, progress), method, basis)
             finally:
                 if old is not None:

@@ -27,6 +27,7 @@ import numba
 import numpy as np
 
 from eulerdisk.core import modal as KM
+from eulerdisk.core import modal_contact as KC
 from eulerdisk.core.integrate import (
     COMPLETED,
     DENSE_RADAU,
@@ -249,7 +250,7 @@ def _model_events(model, p, rigid, pm, shapes, y, f, theta_min, mu_max, g):
     if model == MODEL_MODAL:
         for e in range(g.shape[0]):
             g[e] = 1.0
-        KM.event_functions(y, pm, shapes, KM.rolling_contact(), theta_min, g)
+        KC.event_functions(y, pm, shapes, KC.rolling_contact(), theta_min, g)
     else:
         _events(y, f, p, theta_min, mu_max, g)
 
@@ -318,7 +319,7 @@ def radau_loop(
     ytmp = np.empty(n)
     scale = np.empty(n)
     g_old = np.empty(N_EVENTS)
-    cp_rolling = KM.rolling_contact()  # the modal kernel's events: its bilateral rolling contact
+    cp_rolling = KC.rolling_contact()  # the modal kernel's events: its bilateral rolling contact
     g_new = np.empty(N_EVENTS)
     # Newton's work arrays, allocated once per chunk
     nw_W = np.empty((3, n))
@@ -483,7 +484,7 @@ def radau_loop(
 
         _model_events(model, p, rigid, pm, shapes, y_new, f_new, theta_min, mu_max, g_new)
         if model == MODEL_MODAL:
-            t_event, status = KM.locate_events(DENSE_RADAU, Q, y_old, t, hh, g_old, g_new, pm, shapes, cp_rolling,
+            t_event, status = KC.locate_events(DENSE_RADAU, Q, y_old, t, hh, g_old, g_new, pm, shapes, cp_rolling,
                                                theta_min, counters)
         else:
             t_event, status = locate_events(DENSE_RADAU, Q, y_old, t, hh, g_old, g_new, p, rigid, theta_min,
@@ -492,7 +493,7 @@ def radau_loop(
         n_out = emit_samples(DENSE_RADAU, Q, y_old, t, hh, t_lim, out_dt, out_t, out_y, n_out)
         if status != RUNNING:
             if model == MODEL_MODAL:
-                n_out = KM.finish_at_event(DENSE_RADAU, Q, y_old, t, hh, t_event, y, f, pm, shapes, cp_rolling,
+                n_out = KC.finish_at_event(DENSE_RADAU, Q, y_old, t, hh, t_event, y, f, pm, shapes, cp_rolling,
                                            counters, out_t, out_y, n_out, ytmp)
             else:
                 n_out = finish_at_event(DENSE_RADAU, Q, y_old, t, hh, t_event, y, f, p, rigid, counters, out_t,
