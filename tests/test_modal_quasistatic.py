@@ -287,11 +287,13 @@ def test_a_reduced_result_is_a_free_plate_result_and_says_where_the_reduction_is
 
 
 def test_the_integrated_modes_still_refuse_what_they_do_not_build():
+    """Radau integrates the modes on the rolling contact only; the unilateral contact with the modes
+    integrated is DOP853's (eulerdisk.modal_contact), and the error points to the reduction."""
     cfg = load_preset("pseudosteady").replace({"model.basis": "free-plate", "dissipation.sgn": "tanh",
                                                "contact.model": "coulomb", "contact.mu": 0.5})
     with pytest.raises(ConfigError) as err:
-        simulate(cfg)
-    assert err.value.field == "contact.model" and "quasistatic" in str(err.value)
-    with pytest.raises(ConfigError) as err:  # Radau integrates the modes too: the same scope
         simulate(cfg.replace({"solver.method": "radau"}))
-    assert err.value.field == "contact.model" and "quasistatic" in str(err.value)
+    assert err.value.field == "solver.method" and "quasistatic" in str(err.value)
+    with pytest.raises(ConfigError) as err:
+        simulate(cfg.replace({"contact.friction": "tanh"}))
+    assert err.value.field == "contact.friction" and "quasistatic" in str(err.value)

@@ -56,6 +56,7 @@ MODEL = Path("src/eulerdisk/model")
 #: ``--first-killer`` a mutant stops at its first failure); measured times in docs/mutants.md
 TEST_MODULES = (
     "tests/test_modal_quasistatic.py",
+    "tests/test_modal_contact.py",
     "tests/test_modal.py",
     "tests/test_plate.py",
     "tests/test_stick.py",
@@ -82,12 +83,15 @@ FULL_EXTRA_MODULES = ("tests/test_radau.py",)
 #: test_modal_quasistatic checks the quasi-static reduction of the free plate's modes (core/outputs.py's
 #: quasi_static_modal), run first for that file's mutants;
 #: test_modal checks the floating-frame kernel of several modes (core/modal.py, basis.py) and its run
-#: (modal.py), run first for their mutants; test_plate checks the free plate's modes (plate.py);
+#: (modal.py), run first for their mutants; test_modal_contact its contact states (core/modal_contact.py,
+#: modal_contact.py), before test_modal for their mutants; test_plate checks the free plate's modes (plate.py);
 #: test_stick checks the exact moment law, whose numerics are core/stick.py's and, in sliding,
 #: core/free.py's (the other mutants are regularised-law mistakes it cannot see, and it is first
 #: so that its mutants die at once)
 ONLY_FOR_FILES = {"tests/test_modal_quasistatic.py": ("../core/outputs.py",),
-                  "tests/test_modal.py": ("../core/modal.py", "../basis.py", "../modal.py"),
+                  "tests/test_modal_contact.py": ("../core/modal_contact.py", "../modal_contact.py"),
+                  "tests/test_modal.py": ("../core/modal.py", "../core/modal_contact.py", "../basis.py",
+                                          "../modal.py"),
                   "tests/test_plate.py": ("../plate.py",),
                   "tests/test_model.py": ("kinematics.py", "energies.py"),
                   "tests/test_stick.py": ("../core/stick.py", "../core/free.py")}
@@ -266,11 +270,35 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant("modal_rolling_resistance_power_lost", "../core/modal.py",
            "        power += normal * (gm[0] * fd + gm[1] * td + gm[2] * pd)\n", "",
            "several modes, rolling resistance: its power left out of the dissipated work"),
-    Mutant("modal_event_bisection_reversed", "../core/modal.py",
+    Mutant("modal_event_bisection_reversed", "../core/modal_contact.py",
            "            if g_mid[e] > 0.0:\n                lo = mid",
            "            if g_mid[e] <= 0.0:\n                lo = mid",
            "several modes: the bisection that locates an event on a step's dense output (both integrators') "
            "keeps the wrong half (the event placed at the step's end, not at the crossing)"),
+    Mutant("modal_free_rim_rate_lost", "../core/modal_contact.py",
+           "            J[i, 3 + c] = -Bv[i, c]\n",
+           "            J[i, 3 + c] = -Bv[i, c] if c < 3 else 0.0\n",
+           "several modes, unreduced: the deflection rate W' a3 left out of the velocity of the material point "
+           "at the contact point (the contact force then does no work on the modes)"),
+    Mutant("modal_free_mean_coupling_lost", "../core/modal_contact.py",
+           "        M[i, 3] = s * sth * e1[i]\n", "        M[i, 3] = 0.0\n",
+           "several modes, unreduced: the centre's inertial coupling to the heading through the shapes' mean "
+           "(r1' . s a3_phi phi') lost from the mass matrix"),
+    Mutant("modal_flight_keeps_the_moments", "../core/modal_contact.py",
+           "free_system(yf, pm, shapes, mode != FLIGHT, M, f, J, a10, info)",
+           "free_system(yf, pm, shapes, True, M, f, J, a10, info)",
+           "several modes, flight: the contact's dissipative moments kept acting off the table"),
+    Mutant("modal_friction_with_the_slip", "../core/modal_contact.py",
+           "            d0 = -cp[CP_MU_K] * sx\n            d1 = -cp[CP_MU_K] * sy\n",
+           "            d0 = cp[CP_MU_K] * sx\n            d1 = cp[CP_MU_K] * sy\n",
+           "several modes, sliding: Coulomb's friction along the slip instead of against it"),
+    Mutant("modal_friction_power_lost", "../core/modal_contact.py",
+           "    dy[13 + 2 * k] = -info[I_FRICTION_POWER]\n", "    dy[13 + 2 * k] = 0.0\n",
+           "several modes, sliding: the friction's power left out of the integrated work"),
+    Mutant("modal_impact_rigid_effective_mass", "../modal_contact.py",
+           "    Mi_Jt = np.linalg.solve(M, J.T)\n",
+           "    Mi_Jt = np.zeros_like(J.T)\n    Mi_Jt[:6] = np.linalg.solve(M[:6, :6], J[:, :6].T)\n",
+           "several modes, impact: the impulse's effective mass of the rigid disk (the modes take no share)"),
     Mutant("basis_stiffness_in_hertz", "../basis.py",
            "K = mass * mode.omega**2", "K = 4.0 * mass * mode.omega**2",
            "free-plate basis: each mode's stiffness four times too large (its frequency doubled)"),
