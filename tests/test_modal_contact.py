@@ -156,9 +156,13 @@ def test_newton_euler_by_quadrature_sliding_and_flying(mode):
     with ``mu = 0.3``, or flying), ``F`` the kernel's Coulomb force (0 in flight, where no moment
     acts). The quadrature is exact to round-off (test_modal's Disk); the stencils' error ~1e-12.
     Measured: force 4.5e-12 (sliding) and 3.6e-12 (flight) of m g, torque 3.7e-11 and 9.9e-12 of its
-    scale; tolerance 1e-8. Keeping the moments in
+    scale; tolerance 1e-8. The power: ``dE/dt`` along the motion (``E = T + V``) against the rates of the
+    integrated works (the moments' and the damping's, the friction's): 2.3e-12 (sliding) and 1.7e-12
+    (flight) of ``m g (|r1'| + R |omega|)``, the stencil's round-off; tolerance 1e-8. Keeping the moments in
     flight leaves 1e-2 of the torque scale (mutant ``modal_flight_keeps_the_moments``); Coulomb's
-    friction along the slip instead of against it, 0.6 of m g (``modal_friction_with_the_slip``)."""
+    friction along the slip instead of against it, 0.6 of m g (``modal_friction_with_the_slip``); the
+    friction's power left out of the integrated work, 2.4e-3 of the power scale
+    (``modal_friction_power_lost``)."""
     cfg = _free(7, dissipative=True, dissipation__d1=30.0, dissipation__d2=3.0, dissipation__d3=1.0)
     basis = build_basis(cfg)
     pm = kernel_parameters(cfg)
@@ -205,6 +209,60 @@ def test_newton_euler_by_quadrature_sliding_and_flying(mode):
     dH = _derivative(lambda z: disk.momenta_free(z)[1], yf, dyf, 1e-6)
     scale = max(np.max(np.abs(F)) * cfg.disk.radius, m * g * cfg.disk.radius) + m * g * np.max(np.abs(yf[0:3]))
     assert np.max(np.abs(dH - torque)) <= 1e-8 * scale
+    # the power: dE/dt along the motion against the integrated works' rates (moments and damping, friction)
+    dy = np.empty(KC.n_contact(k))
+    KC.rhs_contact(np.concatenate([yf, [0.0, 0.0]]), pm, shapes, cp, dy, np.empty(KM.N_INFO))
+    dE = _derivative(lambda z: np.array([MC.total_energy(z, pm, shapes)]), yf, dyf, 1e-6)[0]
+    power_scale = m * g * (np.max(np.abs(yf[6 + k:9 + k])) + cfg.disk.radius * max(abs(fd), abs(td), abs(pd)))
+    assert abs(dE + dy[12 + 2 * k] + dy[13 + 2 * k]) <= 1e-8 * power_scale
+
+
+@pytest.mark.parametrize("slip, mu, stuck", [(0.0, 4.0, True), (0.0, 0.3, False), (0.05, 0.05, False)])
+def test_an_impact_s_impulse_balances_every_momentum(slip, mu, stuck):
+    """The rim of a 7-coordinate disk (deflections ~1 mm, theta 18 deg) lands at 5 cm/s: P stopped by the
+    impulse (``mu = 4``: a rim landing at 18 deg needs ``|L_t| / L_n`` > 2.2 to stop, so this ratio, which no
+    material gives, is here only to take the law's sticking branch), or sliding on the cone from rest (``mu =
+    0.3``) or from 5 cm/s (``mu = 0.05``); ``e = 0.5``. The impulse ``L`` at the contact point changes the
+    linear momentum by ``L`` and the angular momentum about the origin by ``r_P x L`` (both by quadrature over
+    the deformed disk), and each mode's momentum ``m_k q_k'`` by ``phi_k(R, alpha_P) (L . a3)``, the impulse's
+    virtual work on it (``m_k`` by quadrature of ``phi_k^2``: the free modes' mean and tilts vanish, so ``m_k
+    q_k'`` is their whole generalised momentum). Measured: the linear momentum to 6.1e-14 of ``|L|``, the
+    angular to 1.8e-12 of ``|L| R``, the modes' to 2.3e-14 of ``|L|``; tolerance 1e-10. The rigid disk's
+    effective mass in the impulse law (the modes taking no share) leaves the modes' momenta as they were:
+    0.69-0.99 of ``|L|`` (mutant ``modal_impact_rigid_effective_mass``). The post-impact normal velocity is
+    Newton's ``-e v_n`` or the energy cap's."""
+    cfg = _free(7, **{"contact.mu": mu})
+    basis = build_basis(cfg)
+    pm = kernel_parameters(cfg)
+    shapes = np.ascontiguousarray(basis.shapes)
+    k = basis.k
+    y = _state(cfg, basis, np.random.default_rng(4), q_scale=1e-3, qd_scale=0.2, theta=math.radians(18.0))
+    yf = MC.to_free(y, pm, shapes)
+    _, info = _solve(yf, cfg, basis, KC.FLIGHT)
+    yf[6 + k:9 + k] -= info[KC.I_VP:KC.I_VP + 3]  # P at rest ...
+    yf[6 + k:9 + k] += (slip, 0.0, -0.05)  # ... then landing at 5 cm/s, sliding along x at ``slip``
+    cp = MC.contact_parameters(cfg)
+    out = MC.impact(yf, pm, shapes, cp, 0.5)
+    L = out.impulse
+    assert out.consistent and L[2] > 0
+    assert out.vn_before == pytest.approx(-0.05, abs=1e-15)
+    disk = FreeDisk(cfg, basis)
+    P0, H0 = disk.momenta_free(yf)
+    P1, H1 = disk.momenta_free(out.yf)
+    size = np.max(np.abs(L))
+    R = cfg.disk.radius
+    assert np.max(np.abs(P1 - P0 - L)) <= 1e-10 * size
+    assert np.max(np.abs(H1 - H0 - np.cross(disk.contact_point_free(yf), L))) <= 1e-10 * size * R
+    phi, th, psi = yf[3:6]
+    a3 = np.array([math.sin(phi) * math.sin(th), -math.cos(phi) * math.sin(th), math.cos(th)])
+    alpha = -0.5 * math.pi - psi
+    modal_mass = disk.rho_h * (disk.phi_k**2 * disk.w_area).sum(axis=1)
+    rim = np.array([math.cos(mode.n * alpha) if name.endswith("cos") else math.sin(mode.n * alpha)
+                    for mode, name in zip(basis.modes, basis.names)])
+    dp = modal_mass * (out.yf[12 + k:12 + 2 * k] - yf[12 + k:12 + 2 * k])
+    assert np.max(np.abs(dp - rim * np.dot(L, a3))) <= 1e-10 * size
+    assert out.stuck == stuck
+    assert out.vn_after > 0 and (out.capped or abs(out.vn_after - 0.025) <= 1e-12)
 
 
 # ------------------------------------------------------------------ the symbolic route's contact
@@ -284,7 +342,8 @@ def test_the_energy_balance_counts_friction_damping_and_impacts():
     """The paper's disk with 5 modes, the moments, modal damping 2 %, ``mu = 0.05`` and a drop of 0.1 mm
     with ``e = 0.3``: ``E(t) + dissipated(t) = E(0)``, the dissipated work being the moments', the
     damping's, the friction's and the impacts'. Measured 6.0e-14; tolerance 1e-9. Leaving the friction's
-    power out of the integrated work leaves 1e-6 (mutant ``modal_friction_power_lost``)."""
+    power out of the integrated work leaves 1e-6 (mutant ``modal_friction_power_lost``, killed first by the
+    Newton-Euler test's power balance)."""
     cfg = _free(5, dissipative=True, **{"run.t_end": 0.2, "initial.gap": 1e-4, "contact.restitution": 0.3,
                                         "contact.mu": 0.05})
     res = simulate(cfg)
