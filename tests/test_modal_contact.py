@@ -60,17 +60,20 @@ def _solve(yf, cfg, basis, mode, s0=(1.0, 0.0)):
 
 
 # ------------------------------------------------------------------ the reduced equations
-@pytest.mark.parametrize("n_modes, seed", [(1, 0), (5, 1), (7, 2)])
+@pytest.mark.parametrize("n_modes, seed", [(0, 3), (1, 0), (5, 1), (7, 2)])
 def test_the_unreduced_equations_with_the_no_slip_multipliers_are_the_reduced_ones(n_modes, seed):
     """At a state off the steady motion (every coordinate and rate moved, deflections ~0.2 mm), the
     unreduced equations with the three multipliers that keep ``v_P' = 0`` give the reduced equations'
     accelerations and contact force (``core.modal.accelerations``, Kane's projection), and the
-    unreduced energy and the material velocity at P agree with the reduced state's. Measured (1, 5, 7
-    coordinates): accelerations 1.1-6.6e-15 relative, force 0.8-4.6e-15, v_P <= 9.4e-16 m/s, the gap
-    1e-17 m; tolerance 1e-11. Dropping the centre's
-    coupling to the shapes' mean in the unreduced mass matrix leaves 1e-3 (mutant
-    ``modal_free_mean_coupling_lost``)."""
-    cfg = _free(n_modes, dissipative=True, dissipation__d1=30.0, dissipation__d2=3.0, dissipation__d3=1.0)
+    unreduced energy and the material velocity at P agree with the reduced state's: the paraboloid as
+    the one shape (``n_modes = 0``: a shape with a mean, which the free modes lack) and the free plate's
+    1, 5 and 7 lowest modes (2, 9, 13 coordinates). Measured: accelerations 1.1-6.6e-15 relative (the
+    paraboloid's 2.1e-13: its stiff shape's large acceleration), force 0.8-4.6e-15, v_P <= 9.4e-16 m/s, the
+    gap 1e-17 m; tolerance 1e-11. Dropping the centre's coupling to the shapes' mean in the unreduced mass
+    matrix leaves 9.2e-6 in the paraboloid's accelerations and 2.2e-5 in its force (mutant
+    ``modal_free_mean_coupling_lost``; the free modes have no mean)."""
+    d = {"dissipation__d1": 30.0, "dissipation__d2": 3.0, "dissipation__d3": 1.0}
+    cfg = _cfg(dissipation__beta=100.0, **d) if n_modes == 0 else _free(n_modes, dissipative=True, **d)
     basis = build_basis(cfg)
     pm = kernel_parameters(cfg)
     shapes = np.ascontiguousarray(basis.shapes)
@@ -81,8 +84,8 @@ def test_the_unreduced_equations_with_the_no_slip_multipliers_are_the_reduced_on
     KM.accelerations(y, pm, shapes, ud, info)
     yf = MC.to_free(y, pm, shapes)
     acc, finfo = _solve(yf, cfg, basis, KC.ROLLING)
-    assert np.max(np.abs(acc[3:] - ud)) <= 1e-11 * np.max(np.abs(ud))
     F, Ff = info[KM.I_FORCE:KM.I_FORCE + 3], finfo[KM.I_FORCE:KM.I_FORCE + 3]
+    assert np.max(np.abs(acc[3:] - ud)) <= 1e-11 * np.max(np.abs(ud))
     assert np.max(np.abs(F - Ff)) <= 1e-11 * np.max(np.abs(F))
     assert np.max(np.abs(finfo[KC.I_VP:KC.I_VP + 3])) <= 1e-11 * abs(y[5 + k] * cfg.disk.radius)
     assert abs(finfo[KC.I_GAP]) <= 1e-15
@@ -99,7 +102,8 @@ def test_the_unreduced_equations_with_the_no_slip_multipliers_are_the_reduced_on
 def test_sliding_with_the_rolling_friction_is_rolling():
     """Sliding in the direction of the friction rolling needs, with ``mu_k`` its ratio ``|F_t| / N``, is
     rolling: the same accelerations and normal force (the friction law's geometry, the compliance).
-    Measured 3e-15; tolerance 1e-10."""
+    Measured 3e-15; tolerance 1e-10. Friction along the slip instead of against it fails here first
+    (mutant ``modal_friction_with_the_slip``)."""
     cfg = _free(5, dissipative=True)
     basis = build_basis(cfg)
     pm = kernel_parameters(cfg)
@@ -150,19 +154,18 @@ class FreeDisk(Disk):
 
 @pytest.mark.parametrize("mode", [KC.SLIDING, KC.FLIGHT])
 def test_newton_euler_by_quadrature_sliding_and_flying(mode):
-    """``dP/dt = F - m g Z``, ``dH_O/dt = r_P x F + r_O x (-m g) + M_diss`` (about the table's origin,
-    ``r_O`` the centre of mass: the modes leave it at the centre) with the momenta by quadrature over
-    the deformed disk (7 coordinates, deflections ~1 mm), the state moving freely (sliding at 3 cm/s
-    with ``mu = 0.3``, or flying), ``F`` the kernel's Coulomb force (0 in flight, where no moment
-    acts). The quadrature is exact to round-off (test_modal's Disk); the stencils' error ~1e-12.
-    Measured: force 4.5e-12 (sliding) and 3.6e-12 (flight) of m g, torque 3.7e-11 and 9.9e-12 of its
-    scale; tolerance 1e-8. The power: ``dE/dt`` along the motion (``E = T + V``) against the rates of the
-    integrated works (the moments' and the damping's, the friction's): 2.3e-12 (sliding) and 1.7e-12
-    (flight) of ``m g (|r1'| + R |omega|)``, the stencil's round-off; tolerance 1e-8. Keeping the moments in
-    flight leaves 1e-2 of the torque scale (mutant ``modal_flight_keeps_the_moments``); Coulomb's
-    friction along the slip instead of against it, 0.6 of m g (``modal_friction_with_the_slip``); the
-    friction's power left out of the integrated work, 2.4e-3 of the power scale
-    (``modal_friction_power_lost``)."""
+    """``dP/dt = F - m g Z``, ``dH_O/dt = r_P x F + r_O x (-m g) + M_diss`` (about the table's origin, ``r_O``
+    the centre of mass: the modes leave it at the centre) with the momenta by quadrature over the deformed disk
+    (the 7 lowest modes: 13 coordinates, deflections ~1 mm), the state moving freely (sliding at 3 cm/s with
+    ``mu = 0.3``, or flying), ``F`` the kernel's Coulomb force (0 in flight, where no moment acts). The
+    quadrature is exact to round-off (test_modal's Disk); the stencils' error ~1e-12. Measured: force 4.5e-12
+    (sliding) and 3.6e-12 (flight) of m g, torque 3.7e-11 and 9.9e-12 of its scale; tolerance 1e-8. The power:
+    ``dE/dt`` along the motion (``E = T + V``) against the rates of the integrated works (the moments' and the
+    damping's, the friction's): 2.3e-12 (sliding) and 1.7e-12 (flight) of ``m g (|r1'| + R |omega|)``, the
+    stencil's round-off; tolerance 1e-8. Keeping the moments in flight leaves 1e-2 of the torque scale (mutant
+    ``modal_flight_keeps_the_moments``); Coulomb's friction along the slip instead of against it, 0.6 of m g
+    (``modal_friction_with_the_slip``); the friction's power left out of the integrated work, 2.4e-3 of the
+    power scale (``modal_friction_power_lost``)."""
     cfg = _free(7, dissipative=True, dissipation__d1=30.0, dissipation__d2=3.0, dissipation__d3=1.0)
     basis = build_basis(cfg)
     pm = kernel_parameters(cfg)
@@ -219,16 +222,16 @@ def test_newton_euler_by_quadrature_sliding_and_flying(mode):
 
 @pytest.mark.parametrize("slip, mu, stuck", [(0.0, 4.0, True), (0.0, 0.3, False), (0.05, 0.05, False)])
 def test_an_impact_s_impulse_balances_every_momentum(slip, mu, stuck):
-    """The rim of a 7-coordinate disk (deflections ~1 mm, theta 18 deg) lands at 5 cm/s: P stopped by the
-    impulse (``mu = 4``: a rim landing at 18 deg needs ``|L_t| / L_n`` > 2.2 to stop, so this ratio, which no
-    material gives, is here only to take the law's sticking branch), or sliding on the cone from rest (``mu =
-    0.3``) or from 5 cm/s (``mu = 0.05``); ``e = 0.5``. The impulse ``L`` at the contact point changes the
-    linear momentum by ``L`` and the angular momentum about the origin by ``r_P x L`` (both by quadrature over
-    the deformed disk), and each mode's momentum ``m_k q_k'`` by ``phi_k(R, alpha_P) (L . a3)``, the impulse's
-    virtual work on it (``m_k`` by quadrature of ``phi_k^2``: the free modes' mean and tilts vanish, so ``m_k
-    q_k'`` is their whole generalised momentum). Measured: the linear momentum to 6.1e-14 of ``|L|``, the
-    angular to 1.8e-12 of ``|L| R``, the modes' to 2.3e-14 of ``|L|``; tolerance 1e-10. The rigid disk's
-    effective mass in the impulse law (the modes taking no share) leaves the modes' momenta as they were:
+    """The rim of a disk with its 7 lowest modes (13 coordinates, deflections ~1 mm, theta 18 deg) lands at 5
+    cm/s: P stopped by the impulse (``mu = 4``: a rim landing at 18 deg needs ``|L_t| / L_n`` > 2.2 to stop, so
+    this ratio, which no material gives, is here only to take the law's sticking branch), or sliding on the cone
+    from rest (``mu = 0.3``) or from 5 cm/s (``mu = 0.05``); ``e = 0.5``. The impulse ``L`` at the contact point
+    changes the linear momentum by ``L`` and the angular momentum about the origin by ``r_P x L`` (both by
+    quadrature over the deformed disk), and each mode's momentum ``m_k q_k'`` by ``phi_k(R, alpha_P) (L . a3)``,
+    the impulse's virtual work on it (``m_k`` by quadrature of ``phi_k^2``: the free modes' mean and tilts
+    vanish, so ``m_k q_k'`` is their whole generalised momentum). Measured: the linear momentum to 6.1e-14 of
+    ``|L|``, the angular to 1.8e-12 of ``|L| R``, the modes' to 2.3e-14 of ``|L|``; tolerance 1e-10. The rigid
+    disk's effective mass in the impulse law (the modes taking no share) leaves the modes' momenta as they were:
     0.69-0.99 of ``|L|`` (mutant ``modal_impact_rigid_effective_mass``). The post-impact normal velocity is
     Newton's ``-e v_n`` or the energy cap's."""
     cfg = _free(7, **{"contact.mu": mu})
@@ -317,7 +320,7 @@ def test_the_paraboloid_lands_as_the_symbolic_kernels_say():
 
 # ------------------------------------------------------------------ the free plate's runs
 def test_the_energy_balance_holds_through_flight_impacts_and_sliding():
-    """Seven free-plate coordinates, no moment and no damping, launched 0.1 mm above the table with
+    """The 7 lowest free-plate modes (13 coordinates), no moment and no damping, launched 0.1 mm above the table with
     ``e = 1``: it flies, lands (211 impacts, the sticking ones losing the tangential energy, 8.2e-3 J),
     slides (2.8e-3 J to friction) and rolls; ``T + V`` plus the friction's work and the impacts'
     losses stays at its start. Measured 1.5e-12 relative; tolerance 1e-10 (rtol 1e-11 over 0.05 s).
@@ -359,7 +362,7 @@ def test_the_energy_balance_counts_friction_damping_and_impacts():
 
 
 def test_a_flying_free_plate_keeps_its_centre_of_mass_on_a_parabola():
-    """Launched 5 mm above the table (7 coordinates ringing), the centre of mass (the centre: the free
+    """Launched 5 mm above the table (13 coordinates ringing), the centre of mass (the centre: the free
     modes have no mean, no tilt) follows ``r0 + v0 t - g t^2 / 2`` until the rim lands; its angular
     momentum about it is kept (no moment acts in flight). Measured 3e-16 m (DOP853 integrates the
     centre's quadratic exactly); tolerance 1e-11 m, the integrator's rtol on the height."""
