@@ -101,3 +101,39 @@ def test_the_notice_speaks_only_when_numba_compiles_and_only_when_enabled():
     with compile_notice(stream=again):
         assert thrice(2.0) == 6.0
     assert again.getvalue() == ""
+
+
+def test_the_notice_counts_the_compilations_own_time_not_the_work_between_them():
+    """A run compiles some kernels only when it first calls them, after an integration (the modes'
+    contact outputs after a minute of DOP853): the time reported is the compilations' own, the outermost
+    ones summed (they nest), not the span from the first to the last. Here two compilations with 0.5 s
+    of other work between them: the reported time leaves the 0.5 s out."""
+    import io
+    import time
+
+    import numba
+
+    from eulerdisk.simulation import compile_notice
+
+    @numba.njit
+    def inner(x):
+        return x + 1.0
+
+    @numba.njit
+    def outer(x):
+        return inner(x) * 2.0
+
+    @numba.njit
+    def later(x):
+        return x - 1.0
+
+    stream = io.StringIO()
+    t0 = time.perf_counter()
+    with compile_notice(stream=stream) as notice:
+        assert outer(1.0) == 4.0  # compiles outer, and inner inside it
+        time.sleep(0.5)
+        assert later(1.0) == 0.0
+    span = time.perf_counter() - t0
+    assert notice._depth == 0
+    assert 0.0 < notice.compile_s <= span - 0.5
+    assert f"in {notice.compile_s:.1f} s" in stream.getvalue()

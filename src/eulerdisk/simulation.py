@@ -201,8 +201,10 @@ class compile_notice:
     (never for one loaded from the cache), so that a run with every kernel cached prints nothing.
     At the first compilation it prints one line (what, why, where it is cached), then a bar of the
     kernels compiled out of the compiled core's (only those the run calls are compiled, in the
-    order it calls them), and at the end how many it compiled and in how long. ``enabled=False``
-    says nothing (``eulerdisk run --quiet``, and :func:`simulate` without ``progress``).
+    order it calls them), and at the end how many it compiled and how long the compilations took (their
+    own time: a run that compiles a kernel only when it first calls it, after an integration, does not
+    count the integration). ``enabled=False`` says nothing (``eulerdisk run --quiet``, and
+    :func:`simulate` without ``progress``).
     """
 
     _active = 0
@@ -212,6 +214,9 @@ class compile_notice:
         self.stream = stream if stream is not None else sys.stderr
         self.count = 0
         self.t0: float | None = None
+        self.compile_s = 0.0  # the time inside compilations (the outermost ones: they nest)
+        self._depth = 0
+        self._since = 0.0
         self.bar = None
         self._listener = None
 
@@ -249,9 +254,8 @@ class compile_notice:
         if self.bar is not None:
             self.bar.close()
         if self.t0 is not None:
-            took = time.perf_counter() - self.t0
-            print(f"eulerdisk: compiled {self.count} kernels in {took:.1f} s (the run's wall_s includes it); later "
-                  f"runs load them from the cache", file=self.stream, flush=True)
+            print(f"eulerdisk: compiled {self.count} kernels in {self.compile_s:.1f} s (the run's wall_s includes "
+                  f"it); later runs load them from the cache", file=self.stream, flush=True)
         return False
 
     @staticmethod
@@ -264,9 +268,12 @@ class compile_notice:
                    for v in vars(mod).values())
 
     def _start(self, data) -> None:
+        self._depth += 1
+        if self._depth == 1:
+            self._since = time.perf_counter()
         if self.t0 is not None:
             return
-        self.t0 = time.perf_counter()
+        self.t0 = self._since
         disp = data.get("dispatcher")
         where = ""
         cache = getattr(disp, "_cache", None)
@@ -281,6 +288,9 @@ class compile_notice:
                         bar_format="{desc}{n}/{total} kernels [{elapsed}] {postfix}", desc="compiling: ")
 
     def _end(self, data) -> None:
+        self._depth -= 1
+        if self._depth == 0:
+            self.compile_s += time.perf_counter() - self._since
         disp = data.get("dispatcher")
         if not getattr(getattr(disp, "py_func", None), "__module__", "").startswith("eulerdisk."):
             return  # numba's own overloads (np.empty, ...), compiled along with the kernels
