@@ -642,3 +642,19 @@ def test_eulerdisk_run_writes_the_contact_outputs(tmp_path):
     for name in ("gap", "slip_velocity_x", "slip_velocity_y", "friction_work", "impact_loss"):
         assert ds[name].attrs["units"] in ("m", "m/s", "J"), name
     assert np.all(ds.gap.values[ds.contact_state.values == 2] > -1e-9)
+
+
+def test_an_accumulation_of_events_ends_a_run_by_the_zeno_rule():
+    """``core.contact.zeno_message``, the rule both contact drivers (the rigid disk's and the modes')
+    and the exact moment law's events share: ZENO_EVENTS events within ZENO_WINDOW_S end the run; one
+    fewer, or the same number spread a little wider, do not."""
+    from eulerdisk.core import contact as CT
+
+    n, w = CT.ZENO_EVENTS, CT.ZENO_WINDOW_S
+    t = 1.0
+    packed = [t - 0.9 * w * (1 - i / n) for i in range(n)]
+    message = CT.zeno_message(packed, t, "contact events", "docs/contact.md")
+    assert message is not None and message.startswith(f"{n} contact events within") and "docs/contact.md" in message
+    assert CT.zeno_message(packed[1:], t, "contact events", "docs/contact.md") is None
+    spread = [t - 1.1 * w * (1 - i / n) for i in range(n)]
+    assert CT.zeno_message(spread, t, "contact events", "docs/contact.md") is None

@@ -31,14 +31,11 @@ from eulerdisk.basis import Basis, build_basis, kernel_parameters
 from eulerdisk.config import BLEND_SPEED_REL, GAP_ARM_REL, STICK_SPEED_REL, Config, ConfigError
 from eulerdisk.core import modal as KM
 from eulerdisk.core import modal_contact as KC
-from eulerdisk.core.contact import CHATTER_FLIGHT_S
+from eulerdisk.core.contact import CHATTER_FLIGHT_S, ZENO_EVENTS, two_phase_impulse, zeno_message
 
 __all__ = ["ContactRun", "ImpactOutcome", "contact_parameters", "impact", "integrate_contact", "settle",
            "simulate_contact", "to_free", "to_rolling", "total_energy"]
 
-#: an accumulation of contact events (as ``simulation.ZENO_EVENTS``, ``ZENO_WINDOW_S``) ends the run
-ZENO_EVENTS = 200
-ZENO_WINDOW_S = 1e-9
 
 STATUS = {KM.COMPLETED: "completed", KM.THETA_MIN: "theta_min", KM.FAILED: "failed"}
 
@@ -173,33 +170,15 @@ def impact(yf: np.ndarray, pm, shapes, cp, restitution: float) -> ImpactOutcome:
     vn = float(v[2])
     a_rim = J @ np.linalg.solve(M, f) - a10  # P's acceleration in flight
     a_down = max(pm[KM.PM_G], -float(a_rim[2]))
-    e = restitution
-    chatter_end = False
-    if 0 < e and e * abs(vn) < 0.5 * a_down * CHATTER_FLIGHT_S:
-        e = 0.0
-        chatter_end = True
-    lam = np.linalg.solve(W, -v)
-    mu_s, mu_k = cp[KC.CP_MU_S], cp[KC.CP_MU_K]
-    stuck = bool(lam[2] > 0 and math.hypot(lam[0], lam[1]) <= mu_s * lam[2])
-    consistent = True
-    if not stuck:
-        speed = math.hypot(v[0], v[1])
-        s = v[:2] / speed if speed > 0 else -lam[:2] / max(math.hypot(lam[0], lam[1]), 1e-300)
-        d = np.array([-mu_k * s[0], -mu_k * s[1], 1.0])
-        denom = float((W @ d)[2])
-        if denom <= 0:
-            consistent = False
-            lam = np.zeros(3)
-        else:
-            lam = d * (-vn / denom)
-    mid = yc.copy()
-    mid[6 + k:] = qd + Mi_Jt @ lam
-    compression_loss = max(total_energy(yc, pm, shapes) - total_energy(mid, pm, shapes), 0.0)
-    r = -e * vn / W[2, 2]
-    capped = 0.5 * W[2, 2] * r * r > compression_loss
-    if capped:
-        r = math.sqrt(2.0 * compression_loss / W[2, 2])
-    lam = lam + np.array([0.0, 0.0, r])
+    energy_before = total_energy(yc, pm, shapes)
+
+    def compression_loss(lam):
+        mid = yc.copy()
+        mid[6 + k:] = qd + Mi_Jt @ lam
+        return energy_before - total_energy(mid, pm, shapes)
+
+    lam, stuck, consistent, chatter_end, capped = two_phase_impulse(
+        W, v, cp[KC.CP_MU_S], cp[KC.CP_MU_K], restitution, 0.5 * a_down * CHATTER_FLIGHT_S, compression_loss)
     out = yf.copy()
     out[6 + k:KC.n_free(k)] = qd + Mi_Jt @ lam
     vn_after = float((J @ out[6 + k:KC.n_free(k)])[2])
@@ -350,9 +329,9 @@ def integrate_contact(cfg: Config, basis: Basis, y0: np.ndarray, progress_bar=No
                     f"Painleve-like inconsistency at t = {t:.9g} s: sliding would start with a normal compliance "
                     f"<= 0 (docs/contact.md)")
                 break
-            if len(events) >= ZENO_EVENTS and t - events[-ZENO_EVENTS][0] < ZENO_WINDOW_S:
-                status, message = "zeno", (f"{ZENO_EVENTS} contact events within {ZENO_WINDOW_S:g} s before "
-                                           f"t = {t:.9g} s: an accumulation of events (docs/contact.md)")
+            zeno = zeno_message([e[0] for e in events[-ZENO_EVENTS:]], t, "contact events", "docs/contact.md")
+            if zeno:
+                status, message = "zeno", zeno
                 break
             state = new_state
             y = _layout(state, yf, k, dissipated, friction)

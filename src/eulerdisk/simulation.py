@@ -331,10 +331,6 @@ class _Segment:
 
 #: event kinds of a run's ``event`` dimension (``Result``: ``event_kind``)
 EVENT_KINDS = ("slip", "stick", "lift_off", "impact", "chatter_end")
-#: a run whose contact changes this many times within ``ZENO_WINDOW_S`` of simulated time ends
-#: (status ``zeno``): an accumulation of events the chattering rule did not resolve
-ZENO_EVENTS = 200
-ZENO_WINDOW_S = 1e-9
 
 
 class _Stepper:
@@ -476,9 +472,10 @@ def _run_compiled(cfg: Config, y0: np.ndarray, p: np.ndarray, progress: bool, ri
                     # the event's component, then any other that settle released
                     moment_events.append((t, j, int(modes_before[j]), int(modes_after[j]), loss if j == i else 0.0))
                 moment_segments.append((k, t, p[LY.P_MOMENT_MODE:LY.P_MOMENT_MODE + 3].copy()))
-                if len(moment_events) >= ZENO_EVENTS and t - moment_events[-ZENO_EVENTS][0] < ZENO_WINDOW_S:
-                    status, message = "zeno", (f"{ZENO_EVENTS} stick-slip events of the dissipative moment within "
-                                               f"{ZENO_WINDOW_S:g} s before t = {t:.9g} s (docs/dissipation.md)")
+                zeno = CT.zeno_message([e[0] for e in moment_events[-CT.ZENO_EVENTS:]], t,
+                                       "stick-slip events of the dissipative moment", "docs/dissipation.md")
+                if zeno:
+                    status, message = "zeno", zeno
                     break
                 I.rhs(y, p, rigid, f)
                 counters[0] += 1
@@ -549,9 +546,9 @@ def _run_compiled(cfg: Config, y0: np.ndarray, p: np.ndarray, progress: bool, ri
                     f"Painleve-like inconsistency at t = {t:.9g} s: sliding would start with a normal compliance "
                     f"<= 0 (no normal force keeps the disk on the table; docs/contact.md)")
                 break
-            if len(events) >= ZENO_EVENTS and t - events[-ZENO_EVENTS][0] < ZENO_WINDOW_S:
-                status, message = "zeno", (f"{ZENO_EVENTS} contact events within {ZENO_WINDOW_S:g} s before "
-                                           f"t = {t:.9g} s: an accumulation of events (docs/contact.md)")
+            zeno = CT.zeno_message([e[0] for e in events[-CT.ZENO_EVENTS:]], t, "contact events", "docs/contact.md")
+            if zeno:
+                status, message = "zeno", zeno
                 break
             state = new_state
             p[LY.P_CONTACT_STATE] = state

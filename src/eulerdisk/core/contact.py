@@ -44,6 +44,20 @@ from eulerdisk.core.integrate import force_of, rhs
 #: (a ballistic flight shorter than this) is made plastic: the end of a converging sequence of
 #: impacts (chattering, ``e < 1``), whose accumulation point is then reached in one step
 CHATTER_FLIGHT_S = 1e-6
+#: a run whose contact changes this many times within ``ZENO_WINDOW_S`` of simulated time ends
+#: (status ``zeno``): an accumulation of events the chattering rule did not resolve
+ZENO_EVENTS = 200
+ZENO_WINDOW_S = 1e-9
+
+
+def zeno_message(times: list[float], t: float, what: str, doc: str) -> str | None:
+    """The ``zeno`` status's message if the last :data:`ZENO_EVENTS` event times (``times``, in order)
+    lie within :data:`ZENO_WINDOW_S` before ``t``, else ``None``; ``what`` names the events and ``doc``
+    the page that explains them."""
+    if len(times) >= ZENO_EVENTS and t - times[-ZENO_EVENTS] < ZENO_WINDOW_S:
+        return (f"{ZENO_EVENTS} {what} within {ZENO_WINDOW_S:g} s before t = {t:.9g} s: an accumulation of events "
+                f"({doc})")
+    return None
 
 
 def rolling_to_free(y: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -232,16 +246,42 @@ def impact(yf: np.ndarray, p: np.ndarray, restitution: float, rigid: bool) -> Im
     W = C @ Mi_Ct
     qd = yf[7:].copy()
     v = C @ qd
+    energy_before = total_energy(yf, p)
+
+    def compression_loss(lam):
+        mid = yf.copy()
+        mid[7:] = qd + Mi_Ct @ lam
+        return energy_before - total_energy(mid, p)
+
+    lam, stuck, consistent, chatter_end, capped = two_phase_impulse(
+        W, v, p[L.P_MU_STATIC], p[L.P_MU_KINETIC], restitution, 0.5 * p[3] * CHATTER_FLIGHT_S, compression_loss)
+    qd_new = qd + Mi_Ct @ lam
+    out = yf.copy()
+    out[7:] = qd_new
+    if rigid:
+        out[13] = 0.0
+    loss = total_energy(yf, p) - total_energy(out, p)
+    vn_after = float((C @ qd_new)[2])
+    return ImpactResult(out, lam, bool(stuck), loss, float(v[2]), vn_after, consistent, chatter_end, bool(capped))
+
+
+def two_phase_impulse(W: np.ndarray, v: np.ndarray, mu_s: float, mu_k: float, restitution: float,
+                      chatter_speed: float, compression_loss) -> tuple[np.ndarray, bool, bool, bool, bool]:
+    """The impulse law of :func:`impact` at a contact point of inverse effective mass ``W`` (3 x 3) and
+    velocity ``v`` (``v[2] < 0``): ``(Lambda, stuck, consistent, chatter_end, capped)``. A bounce slower
+    than ``chatter_speed`` (``e |v_n| <``, the chattering rule's threshold) is made plastic;
+    ``compression_loss(Lambda_c)`` is the energy the compression impulse ``Lambda_c`` takes, which caps
+    the restitution. Shared by the rigid disk's impact and the modes' (``eulerdisk.modal_contact.impact``,
+    whose ``W`` gives every mode its share)."""
     vn = float(v[2])
     e = restitution
     chatter_end = False
-    if 0 < e and e * abs(vn) < 0.5 * p[3] * CHATTER_FLIGHT_S:
+    if 0 < e and e * abs(vn) < chatter_speed:
         e = 0.0
         chatter_end = True
     # compression: the Coulomb impulse that brings the normal velocity of P to 0
     lam = np.linalg.solve(W, np.array([-v[0], -v[1], -vn]))
-    mu_s, mu_k = p[L.P_MU_STATIC], p[L.P_MU_KINETIC]
-    stuck = lam[2] > 0 and math.hypot(lam[0], lam[1]) <= mu_s * lam[2]
+    stuck = bool(lam[2] > 0 and math.hypot(lam[0], lam[1]) <= mu_s * lam[2])
     consistent = True
     if not stuck:
         speed = math.hypot(v[0], v[1])
@@ -259,22 +299,12 @@ def impact(yf: np.ndarray, p: np.ndarray, restitution: float, rigid: bool) -> Im
     # restitution: a normal impulse that gives v_n+ = -e v_n- (Newton), returning at most the
     # energy the compression took (after a slipping compression Newton's law can ask for more:
     # Kane's paradox; the impulse is then cut to what conserves the energy, ``capped``)
-    mid = yf.copy()
-    mid[7:] = qd + Mi_Ct @ lam
-    compression_loss = max(total_energy(yf, p) - total_energy(mid, p), 0.0)
+    loss_c = max(compression_loss(lam), 0.0)
     r = -e * vn / W[2, 2]
-    capped = 0.5 * W[2, 2] * r * r > compression_loss
+    capped = bool(0.5 * W[2, 2] * r * r > loss_c)
     if capped:
-        r = math.sqrt(2.0 * compression_loss / W[2, 2])
-    lam = lam + np.array([0.0, 0.0, r])
-    qd_new = qd + Mi_Ct @ lam
-    out = yf.copy()
-    out[7:] = qd_new
-    if rigid:
-        out[13] = 0.0
-    loss = total_energy(yf, p) - total_energy(out, p)
-    vn_after = float((C @ qd_new)[2])
-    return ImpactResult(out, lam, bool(stuck), loss, vn, vn_after, consistent, chatter_end, bool(capped))
+        r = math.sqrt(2.0 * loss_c / W[2, 2])
+    return lam + np.array([0.0, 0.0, r]), stuck, consistent, chatter_end, capped
 
 
 def project_moment_free(yf: np.ndarray, p: np.ndarray, rigid: bool, i: int) -> None:

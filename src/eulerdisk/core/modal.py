@@ -394,25 +394,16 @@ def rhs(y, pm, shapes, dy, info):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def energy(y, pm, shapes):
-    """``(T, V)`` [J] at the state ``y`` (``V`` with gravity from ``z1 = 0`` at the table)."""
+def floating_energy(z1, phi, th, q, v1, fd, td, pd, qd, pm, shapes):
+    """``(T, V)`` [J] of the floating frame (module docstring) at the centre's height ``z1`` and velocity
+    ``v1`` (3), the angles, the rates and the coordinates ``q``, ``qd`` (``V`` with gravity from ``z1 = 0``
+    at the table): the rolling state's energy (:func:`energy`) and the unreduced one's
+    (``core.modal_contact.free_energy``)."""
     k = shapes.shape[0]
-    m = pm[PM_M]
-    R = pm[PM_R]
-    g = pm[PM_G]
-    th = y[3]
-    phi = y[2]
-    q = y[5:5 + k]
-    fd = y[5 + k]
-    td = y[6 + k]
-    pd = y[7 + k]
-    qd = y[8 + k:8 + 2 * k]
     cth = math.cos(th)
     sth = math.sin(th)
     cph = math.cos(phi)
     sph = math.sin(phi)
-    W, _, _, _, _ = rim_sums(y[4], q, qd, shapes)
-    vx, vy, vz = centre_velocity(y, pm, shapes)
     s = 0.0
     sd = 0.0
     mu = 0.0
@@ -427,15 +418,32 @@ def energy(y, pm, shapes):
     a3 = (sph * sth, -cph * sth, cth)
     a3d = (fd * sth * cph + td * sph * cth, fd * sth * sph - td * cph * cth, -td * sth)
     coupling = 0.0
-    for i, v in enumerate((vx, vy, vz)):
-        coupling += v * (sd * a3[i] + s * a3d[i])
+    v2 = 0.0
+    for i in range(3):
+        coupling += v1[i] * (sd * a3[i] + s * a3d[i])
+        v2 += v1[i] * v1[i]
     It = pm[PM_I1] + mu
     Om3 = pd + fd * cth
-    T = (0.5 * m * (vx * vx + vy * vy + vz * vz) + 0.5 * (It * (td * td + fd * fd * sth * sth) + pm[PM_I3] * Om3 * Om3)
-         + Tq + coupling)
-    z1 = R * sth - W * cth
-    V = m * g * z1 + g * s * cth + Vq
+    T = 0.5 * pm[PM_M] * v2 + 0.5 * (It * (td * td + fd * fd * sth * sth) + pm[PM_I3] * Om3 * Om3) + Tq + coupling
+    V = pm[PM_M] * pm[PM_G] * z1 + pm[PM_G] * s * cth + Vq
     return T, V
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def energy(y, pm, shapes):
+    """``(T, V)`` [J] at the state ``y`` (``V`` with gravity from ``z1 = 0`` at the table)."""
+    k = shapes.shape[0]
+    th = y[3]
+    q = y[5:5 + k]
+    qd = y[8 + k:8 + 2 * k]
+    W, _, _, _, _ = rim_sums(y[4], q, qd, shapes)
+    vx, vy, vz = centre_velocity(y, pm, shapes)
+    v1 = np.empty(3)
+    v1[0] = vx
+    v1[1] = vy
+    v1[2] = vz
+    z1 = pm[PM_R] * math.sin(th) - W * math.cos(th)
+    return floating_energy(z1, y[2], th, q, v1, y[5 + k], y[6 + k], y[7 + k], qd, pm, shapes)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

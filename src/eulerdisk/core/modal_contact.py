@@ -60,6 +60,7 @@ from eulerdisk.core.modal import (
     _rim_kinematics,
     accelerations,
     centre_velocity,
+    floating_energy,
     rhs,
     rim_sums,
 )
@@ -273,41 +274,8 @@ def free_accelerations(yf, pm, shapes, cp, acc, info):
 def free_energy(yf, pm, shapes):
     """``(T, V)`` [J] at the unreduced state ``yf`` (``V`` with gravity from ``z1 = 0`` at the table)."""
     k = shapes.shape[0]
-    th = yf[4]
-    phi = yf[3]
-    q = yf[6:6 + k]
-    v1 = yf[6 + k:9 + k]
-    fd = yf[9 + k]
-    td = yf[10 + k]
-    pd = yf[11 + k]
-    qd = yf[12 + k:12 + 2 * k]
-    cth = math.cos(th)
-    sth = math.sin(th)
-    cph = math.cos(phi)
-    sph = math.sin(phi)
-    s = 0.0
-    sd = 0.0
-    mu = 0.0
-    Tq = 0.0
-    Vq = 0.0
-    for j in range(k):
-        s += shapes[j, SHAPE_MEAN] * q[j]
-        sd += shapes[j, SHAPE_MEAN] * qd[j]
-        mu += shapes[j, SHAPE_MASS] * q[j] * q[j]
-        Tq += 0.5 * shapes[j, SHAPE_MASS] * qd[j] * qd[j]
-        Vq += 0.5 * shapes[j, SHAPE_STIFFNESS] * q[j] * q[j]
-    a3 = (sph * sth, -cph * sth, cth)
-    a3d = (fd * sth * cph + td * sph * cth, fd * sth * sph - td * cph * cth, -td * sth)
-    coupling = 0.0
-    v2 = 0.0
-    for i in range(3):
-        coupling += v1[i] * (sd * a3[i] + s * a3d[i])
-        v2 += v1[i] * v1[i]
-    It = pm[PM_I1] + mu
-    Om3 = pd + fd * cth
-    T = 0.5 * pm[PM_M] * v2 + 0.5 * (It * (td * td + fd * fd * sth * sth) + pm[PM_I3] * Om3 * Om3) + Tq + coupling
-    V = pm[PM_M] * pm[PM_G] * yf[2] + pm[PM_G] * s * cth + Vq
-    return T, V
+    return floating_energy(yf[2], yf[3], yf[4], yf[6:6 + k], yf[6 + k:9 + k], yf[9 + k], yf[10 + k], yf[11 + k],
+                           yf[12 + k:12 + 2 * k], pm, shapes)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
