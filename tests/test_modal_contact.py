@@ -26,8 +26,8 @@ import pytest
 from disk_quadrature import rotation_and_rate
 from test_modal import Disk, _derivative, _state
 
+from eulerdisk import Result, simulate
 from eulerdisk import modal_contact as MC
-from eulerdisk import simulate
 from eulerdisk._presets import load_preset
 from eulerdisk.basis import build_basis, kernel_parameters
 from eulerdisk.config import ConfigError
@@ -396,7 +396,10 @@ def test_a_free_plate_coulomb_run_writes_its_contact(tmp_path):
     assert s["max_contact_height_residual_m"] <= 1e-12 * cfg.disk.radius
     path = tmp_path / "r.nc"
     res.to_netcdf(path)
-    assert path.exists()
+    back = Result.from_netcdf(path).dataset
+    for name in ("gap", "contact_state", "q_2_0_cos", "event_time", "event_state_after"):
+        assert np.array_equal(back[name].values, ds[name].values), name
+    assert back["event_state_after"].attrs["flag_meanings"] == "rolling sliding flight"
 
 
 @pytest.mark.parametrize("changes, field", [

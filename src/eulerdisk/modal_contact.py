@@ -390,7 +390,7 @@ def _canonical(t, Y, segments, events, pm, shapes, status, message, counters, wa
 
 def contact_result(cfg: Config, basis: Basis, run: ContactRun):
     """The :class:`~eulerdisk.Result` of :func:`integrate_contact`'s run."""
-    from eulerdisk.result import EVENT_KIND_MEANINGS, EVENT_VARIABLES, FLAG_VARIABLES, Column
+    from eulerdisk.result import FLAG_VARIABLES, Column, event_columns, event_summary
 
     pm = kernel_parameters(cfg)
     shapes = np.ascontiguousarray(basis.shapes)
@@ -432,41 +432,19 @@ def contact_result(cfg: Config, basis: Basis, run: ContactRun):
     ds["contact_state"] = Column(("t",), run.state.astype(np.int8),
                                  {"units": units, "long_name": long_name,
                                   "flag_values": np.array(values, dtype=np.int8), "flag_meanings": meanings})
-    kinds = EVENT_KIND_MEANINGS.split()
     ev = run.events
-    evcols = {"event_time": np.array([e[0] for e in ev], dtype=float),
-              "event_kind": np.array([kinds.index(e[1]) for e in ev], dtype=np.int8),
-              "event_state_before": np.array([e[2] for e in ev], dtype=np.int8),
-              "event_state_after": np.array([e[3] for e in ev], dtype=np.int8),
-              "event_energy_loss": np.array([e[4] for e in ev], dtype=float)}
-    for name, (units_, long_name_) in EVENT_VARIABLES.items():
-        attrs = {"units": units_, "long_name": long_name_}
-        if name == "event_kind":
-            attrs.update(flag_values=np.arange(len(kinds), dtype=np.int8), flag_meanings=EVENT_KIND_MEANINGS)
-        elif name.startswith("event_state"):
-            attrs.update(flag_values=np.array(values, dtype=np.int8), flag_meanings=meanings)
-        ds[name] = Column(("event",), evcols[name], attrs)
+    for name, col in event_columns(ev).items():
+        ds[name] = col
     s = res.summary
-    kinds_ev = [e[1] for e in ev]
-    spans = np.zeros(3)
     if n:
-        t_prev, s_prev = 0.0, int(run.state[0])
-        for te, sa in [(e[0], e[3]) for e in ev] + [(float(run.t[-1]), None)]:
-            spans[s_prev] += te - t_prev
-            if sa is not None:
-                t_prev, s_prev = te, int(sa)
-        sliding_starts = [e[0] for e in ev if e[3] == KC.SLIDING] + ([0.0] if run.state[0] == KC.SLIDING else [])
-        flights = [e[0] for e in ev if e[3] == KC.FLIGHT] + ([0.0] if run.state[0] == KC.FLIGHT else [])
         N = ds["normal_force"].values
         ratio = ds["friction_ratio"].values
-        s.update(contact_model="coulomb", n_impacts=sum(kd in ("impact", "chatter_end") for kd in kinds_ev),
-                 n_slip_onsets=kinds_ev.count("slip"), time_sliding_s=float(spans[KC.SLIDING]),
-                 time_in_flight_s=float(spans[KC.FLIGHT]),
-                 slip_onset_s=min(sliding_starts) if sliding_starts else None,
-                 first_flight_s=min(flights) if flights else None, sliding_method="dop853" if spans[1] > 0 else None,
+        events = event_summary(ds)
+        s.update(contact_model="coulomb", **events,
+                 sliding_method="dop853" if events["time_sliding_s"] > 0 else None,
                  min_normal_force_N=float(np.min(N[in_contact])) if np.any(in_contact) else None,
                  max_friction_ratio=float(np.max(ratio[in_contact])) if np.any(in_contact) else None,
-                 contact_lost_at_s=min(flights) if flights else None,
+                 contact_lost_at_s=events["first_flight_s"],
                  max_contact_height_residual_m=float(np.max(np.abs(out[in_contact, KC.CO_GAP])))
                  if np.any(in_contact) else 0.0,
                  max_contact_velocity_residual_m_s=float(np.max(np.abs(out[run.state == KC.ROLLING, KC.CO_VP:KC.CO_VP

@@ -342,22 +342,8 @@ class Result:
                  "moment_event_mode_after": np.array([e[3] for e in mev], dtype=np.int8)}
         for name, (units, long_name) in MOMENT_EVENT_VARIABLES.items():
             ds[name] = Column(("moment_event",), mcols[name], {"units": units, "long_name": long_name})
-        events = [] if contact is None else contact["events"]
-        kinds = EVENT_KIND_MEANINGS.split()
-        ev = {
-            "event_time": np.array([e[0] for e in events], dtype=float),
-            "event_kind": np.array([kinds.index(e[1]) for e in events], dtype=np.int8),
-            "event_state_before": np.array([e[2] for e in events], dtype=np.int8),
-            "event_state_after": np.array([e[3] for e in events], dtype=np.int8),
-            "event_energy_loss": np.array([e[4] for e in events], dtype=float),
-        }
-        for name, (units, long_name) in EVENT_VARIABLES.items():
-            attrs = {"units": units, "long_name": long_name}
-            if name == "event_kind":
-                attrs.update(flag_values=np.arange(len(kinds), dtype=np.int8), flag_meanings=EVENT_KIND_MEANINGS)
-            elif name.startswith("event_state"):
-                attrs.update(flag_values=np.array(values, dtype=np.int8), flag_meanings=meanings)
-            ds[name] = Column(("event",), ev[name], attrs)
+        for name, ev_col in event_columns([] if contact is None else contact["events"]).items():
+            ds[name] = ev_col
         summary = _summary(cfg, raw, ds, col["contact_height_residual"], col["contact_velocity_residual"])
         ds.attrs.update(dataset_attributes(cfg, summary, raw.method))
         return cls._from_columns(ds, summary, cfg)
@@ -491,6 +477,63 @@ def _finite_or_none(v: float):
     return float(v) if math.isfinite(v) else None
 
 
+def event_columns(events: list) -> dict[str, Column]:
+    """The ``event_*`` variables (dimension ``event``, :data:`EVENT_VARIABLES`) of a run's contact events
+    ``(t, kind, state before, state after, energy loss)``, with their units and flag meanings."""
+    kinds = EVENT_KIND_MEANINGS.split()
+    _units, _long_name, values, meanings = FLAG_VARIABLES["contact_state"]
+    ev = {
+        "event_time": np.array([e[0] for e in events], dtype=float),
+        "event_kind": np.array([kinds.index(e[1]) for e in events], dtype=np.int8),
+        "event_state_before": np.array([e[2] for e in events], dtype=np.int8),
+        "event_state_after": np.array([e[3] for e in events], dtype=np.int8),
+        "event_energy_loss": np.array([e[4] for e in events], dtype=float),
+    }
+    cols = {}
+    for name, (units, long_name) in EVENT_VARIABLES.items():
+        attrs = {"units": units, "long_name": long_name}
+        if name == "event_kind":
+            attrs.update(flag_values=np.arange(len(kinds), dtype=np.int8), flag_meanings=EVENT_KIND_MEANINGS)
+        elif name.startswith("event_state"):
+            attrs.update(flag_values=np.array(values, dtype=np.int8), flag_meanings=meanings)
+        cols[name] = Column(("event",), ev[name], attrs)
+    return cols
+
+
+def event_summary(ds) -> dict[str, Any]:
+    """The summary's counts and spans of the contact's events, from the ``event_*`` variables and
+    ``contact_state`` of ``ds`` (at least one sample): the first slip, the first flight, the impacts
+    (``chatter_end`` included), the slip onsets, and the time spent sliding and flying (exact, from the
+    events, not from the samples)."""
+    kinds = EVENT_KIND_MEANINGS.split()
+    state = ds["contact_state"].values
+    t_final = float(ds["t"].values[-1])
+    ev_t = ds["event_time"].values
+    ev_kind = [kinds[int(k)] for k in ds["event_kind"].values]
+    ev_after = ds["event_state_after"].values
+    spans = np.zeros(3)
+    t_prev, s_prev = 0.0, int(state[0])
+    for te, sa in zip(list(ev_t) + [t_final], list(ev_after) + [None]):
+        spans[s_prev] += te - t_prev
+        if sa is not None:
+            t_prev, s_prev = te, int(sa)
+    slips = [float(te) for te, k in zip(ev_t, ev_kind) if k == "slip"]
+    first_sliding = [float(te) for te, sa in zip(ev_t, ev_after) if int(sa) == 1]
+    flights = [float(te) for te, sa in zip(ev_t, ev_after) if int(sa) == 2]
+    if state[0] == 1:  # launched sliding (its rolling would need more than mu N) or in flight
+        first_sliding.insert(0, 0.0)
+    if state[0] == 2:
+        flights.insert(0, 0.0)
+    return {
+        "slip_onset_s": min(slips + first_sliding) if (slips or first_sliding) else None,
+        "first_flight_s": flights[0] if flights else None,
+        "n_impacts": sum(k in ("impact", "chatter_end") for k in ev_kind),
+        "n_slip_onsets": len(slips),
+        "time_sliding_s": float(spans[1]),
+        "time_in_flight_s": float(spans[2]),
+    }
+
+
 def _summary(cfg: Config, raw, ds, height_residual, velocity_residual) -> dict[str, Any]:
     """The run's summary; the residuals are those of the derived constraints (eqs. 8-10)
     evaluated on the integrator's centre rates."""
@@ -509,24 +552,6 @@ def _summary(cfg: Config, raw, ds, height_residual, velocity_residual) -> dict[s
     if raw.status == "contact_lost":
         lost = float(ds["t"].values[-1])
     t_final = float(ds["t"].values[-1])
-    kinds = EVENT_KIND_MEANINGS.split()
-    ev_t = ds["event_time"].values
-    ev_kind = [kinds[int(k)] for k in ds["event_kind"].values]
-    ev_after = ds["event_state_after"].values
-    # time in each state from the events (exact, not from the samples)
-    spans = np.zeros(3)
-    t_prev, s_prev = 0.0, int(state[0])
-    for te, sa in zip(list(ev_t) + [t_final], list(ev_after) + [None]):
-        spans[s_prev] += te - t_prev
-        if sa is not None:
-            t_prev, s_prev = te, int(sa)
-    slips = [float(te) for te, k in zip(ev_t, ev_kind) if k == "slip"]
-    first_sliding = [float(te) for te, sa in zip(ev_t, ev_after) if int(sa) == 1]
-    flights = [float(te) for te, sa in zip(ev_t, ev_after) if int(sa) == 2]
-    if state[0] == 1:  # launched sliding (its rolling would need more than mu N) or in flight
-        first_sliding.insert(0, 0.0)
-    if state[0] == 2:
-        flights.insert(0, 0.0)
     stuck: list = [None, None, None]
     mev = getattr(raw, "moment_events", None)
     timeline = getattr(raw, "moment_timeline", None)
@@ -548,12 +573,7 @@ def _summary(cfg: Config, raw, ds, height_residual, velocity_residual) -> dict[s
         "contact_lost_at_s": lost,
         "min_normal_force_N": _finite_or_none(float(np.min(N))),
         "max_friction_ratio": _finite_or_none(float(np.max(ratio))),
-        "slip_onset_s": min(slips + first_sliding) if (slips or first_sliding) else None,
-        "first_flight_s": flights[0] if flights else None,
-        "n_impacts": sum(k in ("impact", "chatter_end") for k in ev_kind),
-        "n_slip_onsets": len(slips),
-        "time_sliding_s": float(spans[1]),
-        "time_in_flight_s": float(spans[2]),
+        **event_summary(ds),
         "sliding_method": getattr(raw, "sliding_method", None),
         "moment_law": cfg.dissipation.sgn,
         "n_moment_events": len(mev) if mev is not None else 0,
