@@ -636,7 +636,7 @@ def test_eulerdisk_run_writes_the_contact_outputs(tmp_path):
     r = Result.from_netcdf(out / "result.nc")
     ds = r.dataset
     assert ds.contact_state.attrs["flag_meanings"] == "rolling sliding flight"
-    assert ds.event_state_after.attrs["flag_meanings"] == "rolling sliding flight"  # contact states, not the moments' modes
+    assert ds.event_state_after.attrs["flag_meanings"] == "rolling sliding flight"  # the contact states
     assert list(ds.contact_state.attrs["flag_values"]) == [0, 1, 2]
     assert ds.sizes["event"] == len(ds.event_time) >= 1
     assert ds.event_kind.attrs["flag_meanings"].split()[3] == "impact"
