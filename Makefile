@@ -5,7 +5,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: venv run test lint bench bench-peers peers regen reproduce clean browser-deps mutants docs-tools docs
+.PHONY: venv run test lint bench bench-peers peers regen reproduce clean browser-deps mutants mutants-ci docs-tools docs
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -19,8 +19,12 @@ venv: $(STAMP)
 run: venv
 	$(VENV)/bin/eulerdisk run pseudosteady --out out/pseudosteady --force
 
+# the kernels compiled once (tools/warm_kernels.py, both cores; cached in the checkout), then the suite
+# on every core (pytest-xdist; the tests that share a preset's whole run go to one worker)
+TEST_JOBS ?= auto
 test: venv
-	$(PY) -m pytest -q
+	$(PY) tools/warm_kernels.py
+	$(PY) -m pytest -q -n $(TEST_JOBS) --dist loadgroup
 
 lint: venv
 	$(VENV)/bin/ruff check src tests benchmarks tools
@@ -59,10 +63,19 @@ regen: venv
 	$(PY) -m eulerdisk.codegen
 
 # Mutation checks of the model (docs/mutants.md): each named physics mistake patched into a
-# temporary copy of model/, kernels regenerated there, physics tests run; fails on a survivor.
-# Options: make mutants MUTANTS_ARGS="--only d3_ignored --jobs 1"
+# temporary copy of the package, kernels regenerated there when model/ is patched, physics tests
+# run; fails on a survivor. `make mutants`: all of them, each to its first killer, and the record of
+# this complete run written (tools/mutants_record.json, the table in docs/mutants.md): run it
+# whenever model/, core/ or a mutant's target changes. `make mutants-ci`: CI's bounded stage (the
+# mutants the record does not vouch for, plus a sample drawn from the commit's hash).
+# Every killer of every mutant: .venv/bin/python tools/mutants.py (no --first-killer; slower).
 mutants: venv
-	$(PY) tools/mutants.py $(MUTANTS_ARGS)
+	$(PY) tools/warm_kernels.py
+	$(PY) tools/mutants.py --first-killer --record $(MUTANTS_ARGS)
+
+mutants-ci: venv
+	$(PY) tools/warm_kernels.py
+	$(PY) tools/mutants.py --first-killer --since-record $(MUTANTS_ARGS)
 
 reproduce: venv
 	$(VENV)/bin/eulerdisk reproduce --out out/reproduce --force

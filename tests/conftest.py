@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -31,3 +34,19 @@ def rotation_matrix(phi: float, theta: float, psi: float) -> np.ndarray:
     rx = np.array([[1.0, 0, 0], [0, ct, -st], [0, st, ct]])
     rz2 = np.array([[cp, -sp_, 0], [sp_, cp, 0], [0, 0, 1.0]])
     return rz1 @ rx @ rz2
+
+
+def pytest_configure(config):
+    """Before any test (and before pytest-xdist starts its workers): drop the compiled kernels that
+    are older than the sources they call into (tools/kernel_cache.py; numba alone does not see
+    them), for the ``eulerdisk`` being tested (the checkout's, or a mutant's copy)."""
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    tools = Path(__file__).resolve().parents[1] / "tools"
+    if tools.is_dir() and str(tools) not in sys.path:
+        sys.path.insert(0, str(tools))
+    try:
+        import kernel_cache
+    except ImportError:  # tests run without the checkout's tools (an installed package): numba's own cache
+        return
+    kernel_cache.refresh(Path(eulerdisk.__file__).resolve().parent / "core")

@@ -5,6 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
+from preset_runs import preset_run
 from reduction_helpers import assert_reduction_within_its_order
 from scipy.optimize import curve_fit
 
@@ -104,11 +105,12 @@ def test_rolling_resistance_equals_constant_moment_when_N_is_the_weight():
     assert abs(float(a["theta"][-1] - b["theta"][-1])) < 1e-2 * abs(float(a["theta"][0] - a["theta"][-1]))
 
 
+@pytest.mark.xdist_group("preset_runs")
 @pytest.mark.parametrize("preset, t_final_range", [("toy", (60.0, 150.0)), ("quarter", (5.0, 30.0))])
 def test_real_disks_run_to_the_end(preset, t_final_range):
     cfg = eulerdisk.load_preset(preset)
     assert choose_method(cfg) == "quasistatic"
-    r = eulerdisk.simulate(cfg)
+    r = preset_run(preset)  # eulerdisk.simulate(cfg), shared with test_faults' size estimate
     s = r.summary
     assert s["status"] == "theta_min"
     assert s["theta_final_deg"] == pytest.approx(0.01, abs=1e-9)

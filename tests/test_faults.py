@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 import xarray as xr
+from preset_runs import preset_run
 
 import eulerdisk
 from eulerdisk.cli import EXIT_OUTPUT, main
@@ -222,6 +223,7 @@ def test_a_read_only_filesystem_is_named(tiny_fs, capsys):
 # the size estimate
 # ----------------------------------------------------------------------------------------------
 @pytest.mark.slow
+@pytest.mark.xdist_group("preset_runs")
 @pytest.mark.parametrize("preset", ["pseudosteady", "pseudosteady-soft", "nonsteady", "toy", "quarter"])
 def test_the_size_estimate_matches_the_written_file(tmp_path, preset):
     """The estimate (the NetCDF's uncompressed size per sample; the end of an event-ended run
@@ -237,7 +239,7 @@ def test_the_size_estimate_matches_the_written_file(tmp_path, preset):
         warnings.simplefilter("ignore")
         cfg = eulerdisk.load_preset(preset)
         n, _ = predicted_samples(cfg)
-        r = eulerdisk.simulate(cfg)
+    r = preset_run(preset)  # the preset's whole run, shared with test_end_of_spin's
     r.to_netcdf(tmp_path / "result.nc")
     real = (tmp_path / "result.nc").stat().st_size
     bound = netcdf_bytes(r.dataset.sizes["t"], r.dataset.sizes["event"])

@@ -12,6 +12,10 @@ failed assertion.  Loaded with ``-p mutant_pytest_plugin``; configured by enviro
 ``MUTANT_STOP_AT_FIRST_ASSERTION`` (``1`` to enable)
     End the session after the first test whose failure is an ``AssertionError`` or ``pytest.fail``
     (a real check failed), not after a timeout or another exception as ``--maxfail=1`` would.
+``MUTANT_FIRST_TESTS`` (a file, one test id per line: ``test_module::test_name[case]``)
+    Run these tests first, in the file's order, then the others in their usual order: with the
+    previous complete run's killers first, a mutant that is still killed stops at once.  An id that
+    matches no collected test is ignored (the others still run).
 """
 
 from __future__ import annotations
@@ -27,6 +31,24 @@ class MutantTestTimeout(BaseException):  # noqa: N818 - the name is what the rep
 
 
 _state = {"timeouts": 0}
+
+
+def _short_id(nodeid: str) -> str:
+    """``tests/test_x.py::test_y[a]`` -> ``test_x::test_y[a]``, the form the mutation tool records."""
+    path, _, rest = nodeid.partition("::")
+    return f"{path.rsplit('/', 1)[-1].removesuffix('.py')}::{rest}"
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """With ``MUTANT_FIRST_TESTS``, move the listed tests to the front (a stable reordering)."""
+    path = os.environ.get("MUTANT_FIRST_TESTS")
+    if not path:
+        return
+    with open(path) as fh:
+        rank = {line.strip(): i for i, line in enumerate(fh) if line.strip()}
+    first = sorted((it for it in items if _short_id(it.nodeid) in rank), key=lambda it: rank[_short_id(it.nodeid)])
+    chosen = {id(it) for it in first}
+    items[:] = first + [it for it in items if id(it) not in chosen]
 
 
 def _limit() -> float:

@@ -36,7 +36,11 @@ the table of a real run and the measured times.
 from __future__ import annotations
 
 import argparse
+import datetime
+import hashlib
+import json
 import os
+import random
 import re
 import shutil
 import subprocess
@@ -49,8 +53,18 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import kernel_cache  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 MODEL = Path("src/eulerdisk/model")
+#: the last complete run (every mutant): its commit, date, verdicts, killers and times. CI's bounded
+#: stage (``--since-record``) reads it; a complete run with ``--record`` writes it, and the table
+#: between the markers of docs/mutants.md
+RECORD = ROOT / "tools" / "mutants_record.json"
+DOC = ROOT / "docs" / "mutants.md"
+TABLE_BEGIN = "<!-- mutants-record: begin (written by tools/mutants.py --record) -->"
+TABLE_END = "<!-- mutants-record: end -->"
 
 #: the physics test modules run against every mutant, the fast and broad ones first (with
 #: ``--first-killer`` a mutant stops at its first failure); measured times in docs/mutants.md
@@ -366,6 +380,8 @@ class Outcome:
     codegen_s: float = 0.0
     tests_s: float = 0.0
     workdir: str = ""
+    kernels_shared: int = 0  # numba cache files taken from the checkout's cache
+    compiled_modules: tuple[str, ...] = ()  # core modules whose kernels the copy compiles itself
 
     @property
     def label(self) -> str:
@@ -493,8 +509,12 @@ def pytest_selection(full: bool, mutant: Mutant | None = None) -> list[str]:
     return args
 
 
-def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: bool, keep: bool) -> Outcome:
-    """Copy, patch, regenerate and run the selected tests on one mutant (``None``: the baseline)."""
+def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: bool, keep: bool,
+            first_tests: list[str] | None = None, only_tests: list[str] | None = None) -> Outcome:
+    """Copy, patch, regenerate and run the selected tests on one mutant (``None``: the baseline).
+
+    ``first_tests`` (``test_module::test[case]``) run before the others (the recorded killers);
+    ``only_tests`` replaces the selection (the bounded stage's baseline: the tests that killed)."""
     out = Outcome(mutant)
     tag = mutant.name if mutant else "baseline"
     work = Path(tempfile.mkdtemp(prefix=f"eulerdisk-mutant-{tag}-"))
@@ -531,13 +551,19 @@ def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: boo
             if rc != 0:
                 raise ScriptError(f"kernel generation failed (exit {rc}); see {work / 'codegen.log'}:\n{log[-2000:]}")
         out.kernels_changed = _kernel_body(generated) != before
+        # the checkout's compiled kernels, for every core module the copy leaves as it is (and that
+        # imports none it changed): only the rest is compiled again (tools/kernel_cache.py)
+        core = src / "eulerdisk" / "core"
+        out.kernels_shared, left = kernel_cache.share(ROOT / "src" / "eulerdisk" / "core", core,
+                                                      kernel_cache.cache_dir(core, env["NUMBA_CACHE_DIR"]))
+        out.compiled_modules = tuple(sorted(m for m in left if m not in ("__init__", "_dop853_tables")))
         # regenerated kernels: compile the rigid run's into the copy's numba cache before the tests.
         # Their first test (test_newton_euler's, a simulate) would otherwise pay that compilation
         # inside its 60 s limit (on a loaded machine it did not fit, and a timeout is no verdict);
         # the same compilation, moved. A mutant outside model/ skips it: its first tests (test_modal,
         # test_stick, ...) compile only their own kernels, which fit (and a warm-up there cost ~50 s
         # each, ~11 min of CI). Whatever the mutant breaks, the tests report.
-        if mutant is None or not mutant.file.startswith("../"):
+        if (mutant is None or not mutant.file.startswith("../")) and out.compiled_modules:
             code = ("import eulerdisk\n"
                     f"assert eulerdisk.__file__.startswith({str(src)!r}), eulerdisk.__file__\n"
                     "from eulerdisk.sweeps.worker import warm_up\n"
@@ -554,9 +580,13 @@ def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: boo
             raise ScriptError("regenerating the unmutated model changed the kernels: run `make regen` first")
         junit = work / "junit.xml"
         cmd = [sys.executable, "-m", "pytest", "-v", "-p", "no:cacheprovider", "-p", "mutant_pytest_plugin",
-               "-o", "addopts=", "--durations=20", f"--junitxml={junit}", *pytest_selection(full, mutant)]
+               "-o", "addopts=", "--durations=20", f"--junitxml={junit}",
+               *(pytest_selection(full, mutant) if only_tests is None else [_node_id(t) for t in only_tests])]
         if first_killer:
             env["MUTANT_STOP_AT_FIRST_ASSERTION"] = "1"
+        if first_tests:
+            (work / "first_tests.txt").write_text("\n".join(first_tests) + "\n")
+            env["MUTANT_FIRST_TESTS"] = str(work / "first_tests.txt")
         t0 = time.perf_counter()
         rc, log = _run(cmd, env, work, limits.step_s, work / "pytest.log", limits.memory_gb)
         out.tests_s = time.perf_counter() - t0
@@ -583,6 +613,110 @@ def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: boo
 
 
 _TAG = re.compile(r" \((timeout|memory|error: [^)]*)\)$")
+
+
+def _node_id(test_id: str) -> str:
+    """``test_x::test_y[a]`` (the recorded form) -> ``tests/test_x.py::test_y[a]`` (pytest's)."""
+    module, _, rest = _TAG.sub("", test_id).partition("::")
+    return f"tests/{module}.py::{rest}"
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else ""
+
+
+def _target(m: Mutant) -> Path:
+    """The file a mutant patches, relative to the checkout."""
+    return Path(os.path.normpath(MODEL / m.file))
+
+
+def _git(*args: str) -> str:
+    try:
+        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return ""
+
+
+def read_record(path: Path = RECORD) -> dict | None:
+    """The last complete run's record, or ``None`` when there is none (or it cannot be read)."""
+    try:
+        rec = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return rec if isinstance(rec, dict) and isinstance(rec.get("mutants"), dict) else None
+
+
+def make_record(outcomes: list[Outcome], wall_s: float, jobs: int, first_killer: bool, command: str) -> dict:
+    """The record of a complete run: per mutant its verdict, killers, time and the hashes of its
+    patched file and of its killers' test modules (what the bounded stage compares)."""
+    mutants = {}
+    for o in outcomes:
+        if o.mutant is None:
+            continue
+        killers = [t for t in o.failed if _is_assertion(t)]
+        modules = sorted({f"tests/{t.split('::')[0]}.py" for t in killers})
+        mutants[o.mutant.name] = {
+            "file": str(_target(o.mutant)), "file_sha256": _sha256(ROOT / _target(o.mutant)),
+            "verdict": verdict(o), "seconds": round(o.codegen_s + o.tests_s, 1), "killers": killers,
+            "killer_modules": {m: _sha256(ROOT / m) for m in modules},
+            "compiled_modules": list(o.compiled_modules)}
+    dirty = bool(_git("status", "--porcelain", "--untracked-files=no"))
+    return {"commit": _git("rev-parse", "HEAD"), "uncommitted_changes": dirty,
+            "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
+            "command": command, "jobs": jobs, "first_killer": first_killer, "wall_s": round(wall_s),
+            "n_mutants": len(mutants), "all_killed": all(v["verdict"] == "killed" for v in mutants.values()),
+            "mutants": mutants}
+
+
+def write_record(rec: dict, outcomes: list[Outcome], path: Path = RECORD, doc: Path = DOC) -> None:
+    """Write the record (atomically) and its table between the markers of docs/mutants.md."""
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(rec, indent=1) + "\n")
+    os.replace(tmp, path)
+    text = doc.read_text()
+    i, j = text.find(TABLE_BEGIN), text.find(TABLE_END)
+    if i < 0 or j < i:
+        raise ScriptError(f"{doc} has no record markers ({TABLE_BEGIN!r} ... {TABLE_END!r})")
+    head = (f"The last complete run: {rec['n_mutants']} mutants, "
+            f"{'all killed' if rec['all_killed'] else 'NOT ALL KILLED'}, on commit `{rec['commit'][:12]}`"
+            f"{' with uncommitted changes' if rec['uncommitted_changes'] else ''}, {rec['date']}, "
+            f"`{rec['command']}`, {rec['wall_s']} s wall ({rec['jobs']} jobs"
+            f"{', first killer only' if rec['first_killer'] else ', every killer'}). "
+            f"Machine-readable: `tools/mutants_record.json`.\n\n")
+    table = table_markdown([o for o in outcomes if o.mutant is not None], seconds=True)
+    new = text[:i + len(TABLE_BEGIN)] + "\n" + head + table + text[j:]
+    tmp = doc.with_suffix(".tmp")
+    tmp.write_text(new)
+    os.replace(tmp, doc)
+
+
+def since_record(mutants: list[Mutant], rec: dict | None, sample: int, seed: str) -> tuple[list[Mutant], dict]:
+    """The bounded stage's choice: every mutant that the record does not vouch for (new, not
+    killed then, its patched file or a killer's test module changed since), plus ``sample`` of the
+    others drawn with the commit's hash as the seed (successive commits draw all of them in time).
+    Returns the mutants and, for each, why it was chosen."""
+    why: dict[str, str] = {}
+    rest = []
+    for m in mutants:
+        r = (rec or {}).get("mutants", {}).get(m.name)
+        if rec is None:
+            why[m.name] = "no record of a complete run"
+        elif r is None:
+            why[m.name] = "new since the complete run"
+        elif r.get("verdict") != "killed":
+            why[m.name] = f"{r.get('verdict')} in the complete run"
+        elif r.get("file_sha256") != _sha256(ROOT / _target(m)):
+            why[m.name] = f"{_target(m)} changed"
+        elif any(h != _sha256(ROOT / mod) for mod, h in r.get("killer_modules", {}).items()):
+            changed = [mod for mod, h in r["killer_modules"].items() if h != _sha256(ROOT / mod)]
+            why[m.name] = f"its killer's module {', '.join(changed)} changed"
+        else:
+            rest.append(m)
+    rng = random.Random(int(hashlib.sha256(seed.encode()).hexdigest(), 16))
+    for m in rng.sample(rest, min(sample, len(rest))):
+        why[m.name] = f"sampled (seed {seed[:12]})"
+    return [m for m in mutants if m.name in why], why
+
 
 
 def _is_assertion(test_id: str) -> bool:
@@ -663,18 +797,21 @@ def table_text(outcomes: list[Outcome], limit: int = 8) -> str:
     return "\n".join(lines)
 
 
-def table_markdown(outcomes: list[Outcome], limit: int = 12) -> str:
-    """The table for docs/mutants.md."""
+def table_markdown(outcomes: list[Outcome], limit: int = 12, seconds: bool = False) -> str:
+    """The table for docs/mutants.md (``seconds``: with each mutant's time and what it compiled)."""
     lines = ["| mutant (file) | what it changes | killed by: failed assertions (module: test (cases)) "
-             "| other failures |", "|---|---|---|---|"]
+             "| other failures |" + (" s | compiled |" if seconds else ""),
+             "|---|---|---|---|" + ("---|---|" if seconds else "")]
     for o in outcomes:
         if o.mutant is None:
             continue
         asserted = [t for t in o.failed if _is_assertion(t)]
         killers = _grouped(asserted, limit) if asserted else f"**{verdict(o)}** {o.error}".strip()
         n = f"{len(asserted)} of {o.n_tests}: " if asserted else ""
+        extra = (f" {o.codegen_s + o.tests_s:.0f} | {', '.join(o.compiled_modules) or 'nothing'} |"
+                 if seconds else "")
         lines.append(f"| `{o.mutant.name}` ({o.mutant.file}) | {o.mutant.what} | {n}{killers} "
-                     f"| {_other_failures(o.failed) or '-'} |")
+                     f"| {_other_failures(o.failed) or '-'} |{extra}")
     return "\n".join(lines) + "\n"
 
 
@@ -689,6 +826,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-baseline", action="store_true", help="skip the run of the unmutated copy")
     ap.add_argument("--full", action="store_true",
                     help=f"also run {', '.join(FULL_EXTRA_MODULES + FULL_ONLY_TESTS)} (slower)")
+    ap.add_argument("--record", action="store_true",
+                    help=f"a complete run: write its record ({RECORD.relative_to(ROOT)}) and its table into "
+                         f"{DOC.relative_to(ROOT)} (refused with --only or --since-record)")
+    ap.add_argument("--since-record", action="store_true",
+                    help="CI's bounded stage: the mutants the record does not vouch for (new, not killed, their "
+                         "patched file or a killer's test module changed) plus --sample others drawn from the "
+                         "commit's hash, the recorded killers first, and the baseline on the tests that killed")
+    ap.add_argument("--sample", type=int, default=8,
+                    help="with --since-record: how many of the other mutants to draw (default 8)")
+    ap.add_argument("--seed", help="with --since-record: the sample's seed (default: the commit's hash)")
     ap.add_argument("--step-timeout", type=float, default=Limits.step_s,
                     help=f"wall-time limit of a mutant's codegen and of its test run [s] (default {Limits.step_s:.0f})")
     ap.add_argument("--test-timeout", type=float, default=Limits.test_s,
@@ -712,6 +859,16 @@ def main(argv: list[str] | None = None) -> int:
         for m in MUTANTS:
             print(f"{m.name.ljust(w)}  {('model/' + m.file).ljust(21)}  {m.what}")
         return 0
+    if a.record and (a.only or a.since_record or a.no_baseline):
+        print("mutants: --record is for a complete run (every mutant and the baseline): not with --only, "
+              "--since-record or --no-baseline", file=sys.stderr)
+        return 2
+    if a.only and a.since_record:
+        print("mutants: --only and --since-record choose the mutants each: give one of them", file=sys.stderr)
+        return 2
+    if a.jobs < 1 or a.sample < 0:
+        print("mutants: --jobs must be >= 1 and --sample >= 0", file=sys.stderr)
+        return 2
     selected = list(MUTANTS)
     if a.only:
         known = {m.name: m for m in MUTANTS}
@@ -720,29 +877,49 @@ def main(argv: list[str] | None = None) -> int:
             print(f"mutants: unknown mutant(s) {unknown}; see --list", file=sys.stderr)
             return 2
         selected = [known[n] for n in a.only]
-    if a.jobs < 1:
-        print("mutants: --jobs must be >= 1", file=sys.stderr)
-        return 2
-
-    todo: list[Mutant | None] = ([] if a.no_baseline else [None]) + selected
+    record = read_record()
+    if a.since_record:
+        seed = a.seed or _git("rev-parse", "HEAD") or kernel_cache.source_hashes(kernel_cache.CORE)["integrate"]
+        selected, why = since_record(selected, record, a.sample, seed)
+        if record is None:
+            print(f"mutants: no readable record ({RECORD.relative_to(ROOT)}): every mutant runs", flush=True)
+        else:
+            print(f"mutants: the complete run of {record['date']} (commit {record['commit'][:12]}) vouches for "
+                  f"{len(MUTANTS) - sum(not w.startswith('sampled') for w in why.values())} of {len(MUTANTS)}; "
+                  f"running {len(selected)}:", flush=True)
+        for m in selected:
+            print(f"  {m.name}: {why[m.name]}", flush=True)
+    # the recorded killers first: a mutant that is still killed stops at its first test
+    first = {m.name: (record or {}).get("mutants", {}).get(m.name, {}).get("killers", [])[:3] for m in selected}
+    # the bounded stage's baseline runs after the mutants, on the tests that killed them
+    baseline_first = not (a.no_baseline or a.since_record)
+    todo: list[Mutant | None] = ([None] if baseline_first else []) + selected
     lock = threading.Lock()
     t_start = time.perf_counter()
 
-    def job(m: Mutant | None) -> Outcome:
-        o = run_one(m, a.full, limits, a.first_killer, a.keep)
+    def job(m: Mutant | None, only: list[str] | None = None) -> Outcome:
+        o = run_one(m, a.full, limits, a.first_killer, a.keep, first.get(m.name) if m else None, only)
         with lock:
             extra = f" ({len(o.failed)} of {o.n_tests} tests failed)" if not o.error else f": {o.error.splitlines()[0]}"
             kept = f" [kept {o.workdir}]" if (a.keep or o.error) else ""
+            compiled = ", ".join(o.compiled_modules) or "nothing"
             print(f"[{time.perf_counter() - t_start:6.0f} s] {o.label}: {verdict(o)}{extra}"
-                  f" codegen and compilation {o.codegen_s:.0f} s, tests {o.tests_s:.0f} s{kept}", flush=True)
+                  f" codegen and compilation {o.codegen_s:.0f} s, tests {o.tests_s:.0f} s"
+                  f" (compiled: {compiled}){kept}", flush=True)
         return o
 
-    print(f"mutants: {len(selected)} mutant(s){'' if a.no_baseline else ' + baseline'}, {a.jobs} at a time, "
+    print(f"mutants: {len(selected)} mutant(s){' + baseline' if not a.no_baseline else ''}, {a.jobs} at a time, "
           f"tests: {' '.join(m.removeprefix('tests/') for m in modules)}"
           f"{'' if a.full else ' (without ' + ', '.join(FULL_ONLY_TESTS) + ')'}", flush=True)
     pool = ThreadPoolExecutor(max_workers=a.jobs)
     try:
         outcomes = list(pool.map(job, todo))
+        base = outcomes[0] if baseline_first else None
+        mutant_outcomes = outcomes[1:] if baseline_first else outcomes
+        if a.since_record and not a.no_baseline:
+            killers = list(dict.fromkeys(t for o in mutant_outcomes for t in o.failed if _is_assertion(t)))
+            if killers:
+                base = job(None, killers)
     except KeyboardInterrupt:
         pool.shutdown(wait=False, cancel_futures=True)
         kill_running()
@@ -751,10 +928,8 @@ def main(argv: list[str] | None = None) -> int:
     pool.shutdown()
     wall = time.perf_counter() - t_start
 
-    base = outcomes[0] if not a.no_baseline else None
-    mutant_outcomes = outcomes[1:] if base else outcomes
     print()
-    print(table_text(outcomes))
+    print(table_text(([base] if base else []) + mutant_outcomes))
     print(f"\nwall time {wall:.0f} s for {len(mutant_outcomes)} mutant(s), --jobs {a.jobs}")
     if a.markdown:
         a.markdown.write_text(table_markdown(mutant_outcomes))
@@ -767,7 +942,12 @@ def main(argv: list[str] | None = None) -> int:
     survivors = [o.label for o in mutant_outcomes if verdict(o) in ("SURVIVED", "WEAK")]
     unchanged = [o.label for o in mutant_outcomes if not o.error and not o.kernels_changed]
     if unchanged:
-        print(f"note: kernels unchanged by {unchanged} (killed, if at all, by the symbolic tests)")
+        print(f"note: kernels unchanged by {len(unchanged)} mutant(s) outside model/ or without a kernel change")
+    if a.record and not errors:
+        rec = make_record(outcomes, wall, a.jobs, a.first_killer,
+                          "python tools/mutants.py " + " ".join(argv if argv is not None else sys.argv[1:]))
+        write_record(rec, outcomes)
+        print(f"wrote {RECORD.relative_to(ROOT)} and the table in {DOC.relative_to(ROOT)}")
     if errors:
         print(f"mutants: could not judge {errors}", file=sys.stderr)
         return 2
