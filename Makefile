@@ -66,12 +66,13 @@ regen: venv
 # temporary copy of the package, kernels regenerated there when model/ is patched, physics tests
 # run; fails on a survivor. `make mutants`: all of them, each to its first killer, and the record of
 # this complete run written (tools/mutants_record.json, the table in docs/mutants.md): run it
-# whenever model/, core/ or a mutant's target changes. `make mutants-ci`: CI's bounded stage (the
+# whenever model/, core/ or a mutant's target changes (with MUTANTS_ARGS, e.g. "--only d3_ignored",
+# the chosen ones and no record). `make mutants-ci`: CI's bounded stage (the
 # mutants the record does not vouch for, plus a sample drawn from the commit's hash).
 # Every killer of every mutant: .venv/bin/python tools/mutants.py (no --first-killer; slower).
 mutants: venv
 	$(PY) tools/warm_kernels.py
-	$(PY) tools/mutants.py --first-killer --record $(MUTANTS_ARGS)
+	$(PY) tools/mutants.py --first-killer $(if $(strip $(MUTANTS_ARGS)),$(MUTANTS_ARGS),--record)
 
 mutants-ci: venv
 	$(PY) tools/warm_kernels.py

@@ -660,7 +660,8 @@ def make_record(outcomes: list[Outcome], wall_s: float, jobs: int, first_killer:
             "verdict": verdict(o), "seconds": round(o.codegen_s + o.tests_s, 1), "killers": killers,
             "killer_modules": {m: _sha256(ROOT / m) for m in modules},
             "compiled_modules": list(o.compiled_modules)}
-    dirty = bool(_git("status", "--porcelain", "--untracked-files=no"))
+    # what the copies are made of: the package, the tests and pyproject.toml (docs and tools do not count)
+    dirty = bool(_git("status", "--porcelain", "--untracked-files=no", "--", "src", "tests", "pyproject.toml"))
     return {"commit": _git("rev-parse", "HEAD"), "uncommitted_changes": dirty,
             "date": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
             "command": command, "jobs": jobs, "first_killer": first_killer, "wall_s": round(wall_s),
@@ -679,7 +680,7 @@ def write_record(rec: dict, outcomes: list[Outcome], path: Path = RECORD, doc: P
         raise ScriptError(f"{doc} has no record markers ({TABLE_BEGIN!r} ... {TABLE_END!r})")
     head = (f"The last complete run: {rec['n_mutants']} mutants, "
             f"{'all killed' if rec['all_killed'] else 'NOT ALL KILLED'}, on commit `{rec['commit'][:12]}`"
-            f"{' with uncommitted changes' if rec['uncommitted_changes'] else ''}, {rec['date']}, "
+            f"{' with uncommitted changes in src/ or tests/' if rec['uncommitted_changes'] else ''}, {rec['date']}, "
             f"`{rec['command']}`, {rec['wall_s']} s wall ({rec['jobs']} jobs"
             f"{', first killer only' if rec['first_killer'] else ', every killer'}). "
             f"Machine-readable: `tools/mutants_record.json`.\n\n")
