@@ -49,4 +49,4 @@ def pytest_configure(config):
         import kernel_cache
     except ImportError:  # tests run without the checkout's tools (an installed package): numba's own cache
         return
-    kernel_cache.refresh(Path(eulerdisk.__file__).resolve().parent / "core")
+    kernel_cache.refresh(Path(eulerdisk.__file__).parent / "core")  # the path numba hashes, unresolved
