@@ -50,3 +50,34 @@ def pytest_configure(config):
     except ImportError:  # tests run without the checkout's tools (an installed package): numba's own cache
         return
     kernel_cache.refresh(Path(eulerdisk.__file__).parent / "core")  # the path numba hashes, unresolved
+
+
+#: tests that read the same whole run (tests/preset_runs.py, one per process) go to one pytest-xdist
+#: worker, so that the run is made once: group -> node-id prefixes. pytest-xdist's own ``xdist_group``
+#: mark cannot do it under pytest 9.2 (pytest-xdist issue #1386: the group suffix it writes into the
+#: node id no longer reaches the scheduler, and the tests are spread as if unmarked)
+SAME_WORKER = {
+    "preset_runs": ("tests/test_faults.py::test_the_size_estimate_matches_the_written_file[",
+                    "tests/test_end_of_spin.py::test_real_disks_run_to_the_end["),
+}
+
+
+def same_worker_group(nodeid: str) -> str:
+    """The scheduling unit of a test: its group in ``SAME_WORKER``, else the test itself."""
+    for group, prefixes in SAME_WORKER.items():
+        if nodeid.startswith(prefixes):
+            return group
+    return nodeid
+
+
+def pytest_xdist_make_scheduler(config, log):
+    """``--dist loadgroup`` (``make test``): pytest-xdist's group scheduler, grouped by ``SAME_WORKER``."""
+    if config.getvalue("dist") != "loadgroup":
+        return None
+    from xdist.scheduler import LoadGroupScheduling
+
+    class SameWorkerScheduling(LoadGroupScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            return same_worker_group(nodeid)
+
+    return SameWorkerScheduling(config, log)

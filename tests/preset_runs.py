@@ -12,8 +12,8 @@ import eulerdisk
 def preset_run(name: str) -> eulerdisk.Result:
     """A preset's run as ``eulerdisk.simulate(eulerdisk.load_preset(name))`` makes it, once per test
     process: the tests that check different things of the same whole spin (the toy's is ~20 s) share
-    it instead of integrating it again (they carry ``pytest.mark.xdist_group("preset_runs")``, so that
-    pytest-xdist's ``--dist loadgroup`` sends them to one worker).  Read it, never change it."""
+    it instead of integrating it again (``SAME_WORKER`` in tests/conftest.py sends them to one
+    pytest-xdist worker).  Read it, never change it."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return eulerdisk.simulate(eulerdisk.load_preset(name))

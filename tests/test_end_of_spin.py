@@ -105,7 +105,6 @@ def test_rolling_resistance_equals_constant_moment_when_N_is_the_weight():
     assert abs(float(a["theta"][-1] - b["theta"][-1])) < 1e-2 * abs(float(a["theta"][0] - a["theta"][-1]))
 
 
-@pytest.mark.xdist_group("preset_runs")
 @pytest.mark.parametrize("preset, t_final_range", [("toy", (60.0, 150.0)), ("quarter", (5.0, 30.0))])
 def test_real_disks_run_to_the_end(preset, t_final_range):
     cfg = eulerdisk.load_preset(preset)

@@ -223,7 +223,6 @@ def test_a_read_only_filesystem_is_named(tiny_fs, capsys):
 # the size estimate
 # ----------------------------------------------------------------------------------------------
 @pytest.mark.slow
-@pytest.mark.xdist_group("preset_runs")
 @pytest.mark.parametrize("preset", ["pseudosteady", "pseudosteady-soft", "nonsteady", "toy", "quarter"])
 def test_the_size_estimate_matches_the_written_file(tmp_path, preset):
     """The estimate (the NetCDF's uncompressed size per sample; the end of an event-ended run
