@@ -44,7 +44,7 @@ def test_after_it():
 def _run(tmp_path: Path) -> tuple[int, str, ET.Element]:
     (tmp_path / "conftest.py").write_text(_CONFTEST)
     (tmp_path / "test_sample.py").write_text(_TESTS)
-    env = dict(os.environ, PYTHONPATH=str(ROOT / "tools"), MUTANT_TEST_TIMEOUT="1")
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "tools"), MUTANT_TEST_TIMEOUT="1", MUTANT_FIRST_TEST_TIMEOUT="1")
     env.pop("PYTEST_ADDOPTS", None)
     junit = tmp_path / "junit.xml"
     proc = subprocess.run(
@@ -66,3 +66,21 @@ def test_a_timeout_whose_traceback_cannot_be_formatted_is_reported_and_the_sessi
     bad = cases["test_runs_too_long"].find("failure")
     assert bad is not None and "MutantTestTimeout" in (bad.get("message") or "") + (bad.text or "")
     assert cases["test_after_it"].find("failure") is None and cases["test_after_it"].find("error") is None
+
+
+def test_the_first_test_has_the_longer_limit_for_the_compilation_and_the_others_do_not(tmp_path):
+    """The session's first test may run past the per-test limit (up to MUTANT_FIRST_TEST_TIMEOUT: it
+    pays the compilation); the same sleep in the second test is a timeout."""
+    (tmp_path / "test_two.py").write_text("import time\n\n\ndef test_first():\n    time.sleep(2)\n\n\n"
+                                          "def test_second():\n    time.sleep(2)\n")
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "tools"), MUTANT_TEST_TIMEOUT="1", MUTANT_FIRST_TEST_TIMEOUT="10")
+    env.pop("PYTEST_ADDOPTS", None)
+    junit = tmp_path / "junit.xml"
+    proc = subprocess.run(
+        [sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-p", "mutant_pytest_plugin", "-o", "addopts=",
+         f"--junitxml={junit}", "test_two.py"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    cases = {c.get("name"): c for c in ET.parse(junit).getroot().iter("testcase")}
+    assert cases["test_first"].find("failure") is None
+    bad = cases["test_second"].find("failure")
+    assert bad is not None and "MutantTestTimeout" in (bad.get("message") or "") + (bad.text or "")

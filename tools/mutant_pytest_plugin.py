@@ -6,6 +6,10 @@ failed assertion.  Loaded with ``-p mutant_pytest_plugin``; configured by enviro
     fails with :class:`MutantTestTimeout` instead of hanging the whole mutant.  The exception
     derives from ``BaseException`` so that no ``except Exception`` in the package swallows it; the
     alarm fires when control returns to Python (the compiled integrator returns between chunks).
+``MUTANT_FIRST_TEST_TIMEOUT`` (s, default 180)
+    The limit of the session's first test, which compiles the kernels the copy could not take from
+    the checkout (a ``core/free.py`` mutant's recorded killer, run first, compiled six modules' kernels
+    for ~70 s inside its 60 s limit, timed out, and the mutant was killed by a later test instead).
 ``MUTANT_TIMEOUTS_BEFORE_SHORT`` (default 2), ``MUTANT_SHORT_TIMEOUT`` (s, default 30)
     After that many timeouts in one session every later test gets the short limit: a mutant whose
     spin never ends makes each run-to-the-end test hang, and it is already known to be broken.
@@ -30,7 +34,7 @@ class MutantTestTimeout(BaseException):  # noqa: N818 - the name is what the rep
     """A test ran longer than its limit."""
 
 
-_state = {"timeouts": 0}
+_state = {"timeouts": 0, "started": 0}
 
 
 def _short_id(nodeid: str) -> str:
@@ -52,6 +56,8 @@ def pytest_collection_modifyitems(session, config, items):
 
 
 def _limit() -> float:
+    if _state["started"] == 1:
+        return float(os.environ.get("MUTANT_FIRST_TEST_TIMEOUT", "180"))
     if _state["timeouts"] >= int(os.environ.get("MUTANT_TIMEOUTS_BEFORE_SHORT", "2")):
         return float(os.environ.get("MUTANT_SHORT_TIMEOUT", "30"))
     return float(os.environ.get("MUTANT_TEST_TIMEOUT", "60"))
@@ -66,6 +72,7 @@ def _alarm(signum, frame):
 def pytest_runtest_protocol(item, nextitem):
     """Arm the alarm around setup, call and teardown of each test."""
     previous = signal.signal(signal.SIGALRM, _alarm)
+    _state["started"] += 1
     signal.setitimer(signal.ITIMER_REAL, _limit())
     try:
         yield
