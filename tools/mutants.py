@@ -380,7 +380,6 @@ class Outcome:
     codegen_s: float = 0.0
     tests_s: float = 0.0
     workdir: str = ""
-    kernels_shared: int = 0  # numba cache files taken from the checkout's cache
     compiled_modules: tuple[str, ...] = ()  # core modules whose kernels the copy compiles itself
 
     @property
@@ -554,15 +553,15 @@ def run_one(mutant: Mutant | None, full: bool, limits: Limits, first_killer: boo
         # the checkout's compiled kernels, for every core module the copy leaves as it is (and that
         # imports none it changed): only the rest is compiled again (tools/kernel_cache.py)
         core = src / "eulerdisk" / "core"
-        out.kernels_shared, left = kernel_cache.share(ROOT / "src" / "eulerdisk" / "core", core,
-                                                      kernel_cache.cache_dir(core, env["NUMBA_CACHE_DIR"]))
+        _, left = kernel_cache.share(ROOT / "src" / "eulerdisk" / "core", core,
+                                     kernel_cache.cache_dir(core, env["NUMBA_CACHE_DIR"]))
         out.compiled_modules = tuple(sorted(m for m in left if m not in ("__init__", "_dop853_tables")))
         # regenerated kernels: compile the rigid run's into the copy's numba cache before the tests.
         # Their first test (test_newton_euler's, a simulate) would otherwise pay that compilation
         # inside its 60 s limit (on a loaded machine it did not fit, and a timeout is no verdict);
-        # the same compilation, moved. A mutant outside model/ skips it: its first tests (test_modal,
-        # test_stick, ...) compile only their own kernels, which fit (and a warm-up there cost ~50 s
-        # each, ~11 min of CI). Whatever the mutant breaks, the tests report.
+        # the same compilation, moved. A mutant outside model/ skips it: its first test compiles only
+        # the kernels its copy could not share, within the first test's longer limit
+        # (MUTANT_FIRST_TEST_TIMEOUT, mutant_pytest_plugin). Whatever the mutant breaks, the tests report.
         if (mutant is None or not mutant.file.startswith("../")) and out.compiled_modules:
             code = ("import eulerdisk\n"
                     f"assert eulerdisk.__file__.startswith({str(src)!r}), eulerdisk.__file__\n"
@@ -717,7 +716,6 @@ def since_record(mutants: list[Mutant], rec: dict | None, sample: int, seed: str
     for m in rng.sample(rest, min(sample, len(rest))):
         why[m.name] = f"sampled (seed {seed[:12]})"
     return [m for m in mutants if m.name in why], why
-
 
 
 def _is_assertion(test_id: str) -> bool:
@@ -880,7 +878,9 @@ def main(argv: list[str] | None = None) -> int:
         selected = [known[n] for n in a.only]
     record = read_record()
     if a.since_record:
-        seed = a.seed or _git("rev-parse", "HEAD") or kernel_cache.source_hashes(kernel_cache.CORE)["integrate"]
+        # without git: the mutants' targets as they are (another sample whenever one of them changes)
+        seed = a.seed or _git("rev-parse", "HEAD") or hashlib.sha256(
+            "".join(_sha256(ROOT / _target(m)) for m in MUTANTS).encode()).hexdigest()
         selected, why = since_record(selected, record, a.sample, seed)
         if record is None:
             print(f"mutants: no readable record ({RECORD.relative_to(ROOT)}): every mutant runs", flush=True)

@@ -31,7 +31,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import kernel_cache  # noqa: E402
 
 SHORT = {"run.t_end": 4e-3, "run.output_dt": 1e-3}
-RUN_TO_THE_END = {"run.theta_min_deg": 29.0}
 #: the symbolic route (paraboloid and rigid disk) and the sweep of the moment laws / models on it
 SYMBOLIC = [
     {"dissipation.sgn": "tanh"},
@@ -71,12 +70,11 @@ MODAL = [
 GROUPS = (SYMBOLIC, MODAL)
 
 
-def run_group(index: int) -> int:
-    """Run the cases of one group; returns how many could not run (reported on stderr)."""
+def run_group(index: int) -> None:
+    """Run the cases of one group; a case that cannot run is reported on stderr (the tests say why)."""
     from eulerdisk import load_preset, simulate
 
     base = load_preset("pseudosteady")
-    failed = 0
     for changes in GROUPS[index]:
         full = {**SHORT, **(FREE_PLATE if index == 1 else {}), **changes}
         try:
@@ -84,9 +82,7 @@ def run_group(index: int) -> int:
                 warnings.simplefilter("ignore")
                 simulate(base.replace(full))
         except Exception as e:  # noqa: BLE001 - the tests will say what is wrong
-            failed += 1
             print(f"warm_kernels: {full}: {type(e).__name__}: {e}", file=sys.stderr)
-    return failed
 
 
 def main(argv: list[str] | None = None) -> int:
